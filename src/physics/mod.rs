@@ -1,0 +1,43 @@
+//! The finite-element vehicle–bridge interaction core (Ju & Lin 2007, section 4), and its
+//! independent check, the semi-theoretical scheme (sections 2–3).
+//!
+//! Knows nothing of FMI. Conventions used everywhere in this module (the contract's frame):
+//!
+//! - global X along the deck in the direction of travel, Z vertical **up**;
+//! - rotations are about Y, positive counter-clockwise when X points right and Z up, so a beam
+//!   node rotation is `theta = dw/dx` and a vehicle pitch is positive **nose-up**;
+//! - vertical displacements positive up (a sagging deck reads negative), longitudinal
+//!   displacements positive in the direction of travel;
+//! - SI units throughout (m, kg, s, N, Pa).
+//!
+//! The paper writes its equations with z down and the pitch positive front-down; the
+//! conversion happens only in [`semi_analytical`], which follows the paper literally.
+//!
+//! Entry point: [`Simulation`] built from a [`SimulationConfig`].
+#![forbid(unsafe_code)]
+
+pub mod assembly;
+pub mod cases;
+pub mod config;
+pub mod coupled;
+pub mod damping;
+pub mod element;
+pub mod error;
+pub mod kinematics;
+pub mod mesh;
+pub mod newmark;
+pub mod outputs;
+pub mod rigid_link;
+pub mod roughness;
+// pub mod semi_analytical; (merged from the helper)
+pub mod sparse;
+pub mod state;
+pub mod vehicle;
+
+pub use config::{BridgeConfig, Section, SimulationConfig, SolvePath, TwoAxleVehicleConfig};
+pub use coupled::{AccelerationInput, Counters, Simulation};
+pub use error::PhysicsError;
+pub use newmark::NewmarkParams;
+pub use outputs::{DeckResponse, Kin, PierBaseForces, VehicleResponse};
+pub use roughness::RoadProfile;
+pub use state::State;
