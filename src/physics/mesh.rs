@@ -178,7 +178,7 @@ impl Mesh {
     /// end belongs to the last element.
     pub fn locate_on_deck(&self, x: f64) -> Option<(usize, f64)> {
         let n = self.deck_x.len();
-        if !(x >= self.deck_x[0] && x <= self.deck_x[n - 1]) {
+        if n < 2 || !(x >= self.deck_x[0] && x <= self.deck_x[n - 1]) {
             return None;
         }
         let i = (self.deck_x.partition_point(|&xi| xi <= x)).clamp(1, n - 1) - 1;
