@@ -21,4 +21,6 @@
 #![warn(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod fmi2;
+pub mod model;
 pub mod physics;

@@ -12,13 +12,16 @@
 //! rides on a very soft suspension: the axle loads (m_i + m3·D_j/D)·g then hardly change as
 //! the deck deflects (spring force changes k·w ≈ 1 N/m · 0.04 m = 0.04 N against 98 kN).
 use vehicle_bridge::physics::mesh::{BeamSupports, Mesh};
-use vehicle_bridge::physics::{AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleVehicleConfig};
+use vehicle_bridge::physics::{
+    AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleVehicleConfig,
+};
 
 const LENGTH: f64 = 40.0;
 const SECTION: Section = Section::PAPER;
 
 fn omega(n: f64) -> f64 {
-    (n * std::f64::consts::PI / LENGTH).powi(2) * (SECTION.e * SECTION.inertia / SECTION.mass_per_length).sqrt()
+    (n * std::f64::consts::PI / LENGTH).powi(2)
+        * (SECTION.e * SECTION.inertia / SECTION.mass_per_length).sqrt()
 }
 
 /// Fryba's series for the midspan deflection under forces `loads` of (P, delay) at speed c.
@@ -37,7 +40,11 @@ fn series_midspan(loads: &[(f64, f64)], c: f64, t: f64, modes: usize) -> f64 {
                 continue;
             }
             let resonant = (wn - big).abs() < 1e-9 * wn;
-            let a = if resonant { 2.0 * p / (m * LENGTH) } else { amp(p) };
+            let a = if resonant {
+                2.0 * p / (m * LENGTH)
+            } else {
+                amp(p)
+            };
             // At resonance (Ω_n = ω_n) the limit is a·(sin ωs − ωs·cos ωs)/(2ω²).
             let on = |s: f64| {
                 if resonant {
@@ -75,7 +82,8 @@ fn static_midspan(loads: &[(f64, f64)], c: f64, t: f64, modes: usize) -> f64 {
         for &(p, delay) in loads {
             let x = c * (t - delay);
             if (0.0..=LENGTH).contains(&x) {
-                let q = 2.0 * p / (m * LENGTH * omega(nf).powi(2)) * (nf * std::f64::consts::PI * x / LENGTH).sin();
+                let q = 2.0 * p / (m * LENGTH * omega(nf).powi(2))
+                    * (nf * std::f64::consts::PI * x / LENGTH).sin();
                 w -= q * (nf * std::f64::consts::PI * 0.5).sin();
             }
         }
@@ -112,7 +120,10 @@ fn peaks(alpha: f64, elements: usize, dt: f64) -> (f64, f64, f64) {
     let mesh = Mesh::beam(LENGTH, elements, SECTION, BeamSupports::SimplySupported);
     let mut sim = Simulation::with_mesh(config, mesh).unwrap();
     let (model_loads, d) = (sim.contacts().to_vec(), vehicle.wheel_base());
-    let loads = [(model_loads[0].static_force, 0.0), (model_loads[2].static_force, d / speed)];
+    let loads = [
+        (model_loads[0].static_force, 0.0),
+        (model_loads[2].static_force, d / speed),
+    ];
     let end = (LENGTH + d) / speed + 2.0 * std::f64::consts::PI / omega(1.0);
     let steps = (end / dt).round() as usize;
     let (mut fe, mut series, mut statik) = (0.0_f64, 0.0_f64, 0.0_f64);
@@ -135,7 +146,11 @@ fn dynamic_amplification_matches_frybas_series() {
     for alpha in [0.1, 0.3, 0.5, 1.0] {
         let (fe, series, statik) = peaks(alpha, 20, 1e-4);
         let rel = (fe - series).abs() / series;
-        eprintln!("alpha {alpha}: DAF FE {:.5} series {:.5} (static {statik:.6} m) rel diff {rel:.2e}", fe / statik, series / statik);
+        eprintln!(
+            "alpha {alpha}: DAF FE {:.5} series {:.5} (static {statik:.6} m) rel diff {rel:.2e}",
+            fe / statik,
+            series / statik
+        );
         assert!(rel < 5e-5, "alpha {alpha}: FE peak {fe} vs series {series}");
     }
     let (fe, series, _) = peaks(0.5, 40, 5e-5);

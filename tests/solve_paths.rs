@@ -1,6 +1,8 @@
 //! The low-rank (factorize-once) path against the monolithic oracle that assembles and
 //! factorizes the whole coupled matrix every step, and the factorization counter.
-use vehicle_bridge::physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath, TwoAxleVehicleConfig};
+use vehicle_bridge::physics::{
+    AccelerationInput, Simulation, SimulationConfig, SolvePath, TwoAxleVehicleConfig,
+};
 
 fn run(config: SimulationConfig, steps: usize, a0: f64) -> (Simulation, Vec<Vec<f64>>) {
     let mut sim = Simulation::new(config).unwrap();
@@ -24,8 +26,16 @@ fn max_relative_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     (0..channels)
         .map(|c| {
             let peak = a.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
-            let diff = a.iter().zip(b).map(|(x, y)| (x[c] - y[c]).abs()).fold(0.0, f64::max);
-            if peak > 0.0 { diff / peak } else { diff }
+            let diff = a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| (x[c] - y[c]).abs())
+                .fold(0.0, f64::max);
+            if peak > 0.0 {
+                diff / peak
+            } else {
+                diff
+            }
         })
         .fold(0.0, f64::max)
 }

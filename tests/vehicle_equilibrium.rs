@@ -3,18 +3,34 @@
 //! - under a constant a0 on rigid ground the contact forces settle to R1x + R2x = −(m1+m2+m3)·a0
 //!   and the vertical load moves between the axles by the pitch equilibrium derived below.
 use vehicle_bridge::physics::vehicle::two_axle;
-use vehicle_bridge::physics::{AccelerationInput, Simulation, SimulationConfig, TwoAxleVehicleConfig};
+use vehicle_bridge::physics::{
+    AccelerationInput, Simulation, SimulationConfig, TwoAxleVehicleConfig,
+};
 
 #[test]
 fn static_axle_loads() {
-    let p = TwoAxleVehicleConfig { d1: 5.0, d2: 9.0, m1: 800.0, m2: 1200.0, ..TwoAxleVehicleConfig::paper() };
+    let p = TwoAxleVehicleConfig {
+        d1: 5.0,
+        d2: 9.0,
+        m1: 800.0,
+        m2: 1200.0,
+        ..TwoAxleVehicleConfig::paper()
+    };
     let (model, _) = two_axle(&p);
     let loads = model.static_wheel_loads(9.81);
     let d = p.d1 + p.d2;
     let front = (p.m1 + p.m3 * p.d2 / d) * 9.81;
     let rear = (p.m2 + p.m3 * p.d1 / d) * 9.81;
-    assert!((loads[0] - front).abs() < 1e-9 * front, "{} vs {front}", loads[0]);
-    assert!((loads[1] - rear).abs() < 1e-9 * rear, "{} vs {rear}", loads[1]);
+    assert!(
+        (loads[0] - front).abs() < 1e-9 * front,
+        "{} vs {front}",
+        loads[0]
+    );
+    assert!(
+        (loads[1] - rear).abs() < 1e-9 * rear,
+        "{} vs {rear}",
+        loads[1]
+    );
 }
 
 #[test]
@@ -58,10 +74,18 @@ fn constant_acceleration_loads_the_contacts_as_the_equilibrium_says() {
         let v = sim.vehicle(0);
         let m = p.total_mass();
         let sum = v.r1x + v.r2x;
-        assert!((sum + m * a0).abs() < 1e-6 * m * a0.abs(), "a0 = {a0}: R1x + R2x = {sum}, expected {}", -m * a0);
+        assert!(
+            (sum + m * a0).abs() < 1e-6 * m * a0.abs(),
+            "a0 = {a0}: R1x + R2x = {sum}, expected {}",
+            -m * a0
+        );
         let static_front = (p.m1 + p.m3 * p.d2 / p.wheel_base()) * 9.81;
         let transfer = -p.hc * p.m3 * a0 / p.wheel_base();
-        assert!((v.r1 - static_front - transfer).abs() < 1e-6 * transfer.abs(), "a0 = {a0}: ΔR1 = {}, expected {transfer}", v.r1 - static_front);
+        assert!(
+            (v.r1 - static_front - transfer).abs() < 1e-6 * transfer.abs(),
+            "a0 = {a0}: ΔR1 = {}, expected {transfer}",
+            v.r1 - static_front
+        );
         assert!((v.r1 + v.r2 - 2.0 * static_front).abs() < 1e-6 * transfer.abs());
     }
 }

@@ -19,23 +19,35 @@ fn ei() -> f64 {
 #[test]
 fn simply_supported_beam_first_three_frequencies() {
     let length = 40.0;
-    let exact = |n: f64| (n * std::f64::consts::PI / length).powi(2) * (ei() / SECTION.mass_per_length).sqrt();
+    let exact = |n: f64| {
+        (n * std::f64::consts::PI / length).powi(2) * (ei() / SECTION.mass_per_length).sqrt()
+    };
     let mut errors = Vec::new();
     for elements in [5, 10, 20] {
         let mesh = Mesh::beam(length, elements, SECTION, BeamSupports::SimplySupported);
         let omega = natural_frequencies(&BridgeMatrices::assemble(&mesh), 3).unwrap();
-        let error: Vec<f64> = (0..3).map(|i| (omega[i] - exact(i as f64 + 1.0)) / exact(i as f64 + 1.0)).collect();
+        let error: Vec<f64> = (0..3)
+            .map(|i| (omega[i] - exact(i as f64 + 1.0)) / exact(i as f64 + 1.0))
+            .collect();
         eprintln!("{elements} elements: relative errors {error:?}");
         errors.push(error);
     }
     // Consistent-mass Hermite elements converge from above at order h⁴; with 20 elements the
     // measured errors are 4.2e-7, 6.7e-6 and 3.4e-5 for modes 1–3 (they grow like n⁴).
     for (i, e) in errors[2].iter().enumerate() {
-        assert!(*e > 0.0 && *e < 1e-4, "mode {}: relative error {e:e} with 20 elements", i + 1);
+        assert!(
+            *e > 0.0 && *e < 1e-4,
+            "mode {}: relative error {e:e} with 20 elements",
+            i + 1
+        );
     }
-    for mode in 0..3 {
-        let ratio = errors[1][mode] / errors[2][mode];
-        assert!(ratio > 12.0, "mode {}: error ratio {ratio} under halving, expected ~16", mode + 1);
+    for (mode, (coarse, fine)) in errors[1].iter().zip(&errors[2]).enumerate() {
+        let ratio = coarse / fine;
+        assert!(
+            ratio > 12.0,
+            "mode {}: error ratio {ratio} under halving, expected ~16",
+            mode + 1
+        );
     }
 }
 
@@ -48,11 +60,17 @@ fn cantilever_pier_first_sway_frequency() {
         let mesh = Mesh::cantilever_pier(height, elements, SECTION);
         let omega = natural_frequencies(&BridgeMatrices::assemble(&mesh), 1).unwrap()[0];
         let error = (omega - exact) / exact;
-        assert!(error < previous, "not converging: {error:e} after {previous:e}");
+        assert!(
+            error < previous,
+            "not converging: {error:e} after {previous:e}"
+        );
         previous = error;
     }
     // 1.8751 is itself rounded to 5 digits (1.875104…): 1e-5 relative.
-    assert!(previous.abs() < 2e-5, "relative error {previous:e} with 16 elements");
+    assert!(
+        previous.abs() < 2e-5,
+        "relative error {previous:e} with 16 elements"
+    );
 }
 
 /// Solves K d = f for the mesh with `loads` of (node, dof, value).
@@ -76,7 +94,10 @@ fn simply_supported_midspan_point_load() {
     let exact = p * length.powi(3) / (48.0 * ei());
     let w = d[mesh.dofs[3][W].unwrap()];
     // Hermite elements are exact at the nodes for nodal loads.
-    assert!((w - exact).abs() < 1e-10 * exact.abs(), "w = {w}, PL³/48EI = {exact}");
+    assert!(
+        (w - exact).abs() < 1e-10 * exact.abs(),
+        "w = {w}, PL³/48EI = {exact}"
+    );
 }
 
 #[test]
@@ -90,7 +111,10 @@ fn portal_frame_sway_stiffness() {
     // H = 2c(12Δ/h − 6θ)/h then gives k = H/Δ = (24c/h²)(c + 6b)/(4c + 6b)
     //   = (24 EI_c/h³)(6ρ + 1)/(6ρ + 4) with ρ = b/c.
     let (span, h) = (40.0, 15.0);
-    let stiff_axially = Section { area: 1e4, ..SECTION };
+    let stiff_axially = Section {
+        area: 1e4,
+        ..SECTION
+    };
     let cfg = BridgeConfig {
         n_spans: 1,
         span_length: span,
@@ -110,5 +134,8 @@ fn portal_frame_sway_stiffness() {
     let k_exact = 24.0 * ei() / h.powi(3) * (6.0 * rho + 1.0) / (6.0 * rho + 4.0);
     let k = load / sway;
     // Axial strains are 1e4 times smaller than with the real section: 1e-6 relative.
-    assert!((k - k_exact).abs() < 1e-6 * k_exact, "k = {k:e}, slope-deflection {k_exact:e}");
+    assert!(
+        (k - k_exact).abs() < 1e-6 * k_exact,
+        "k = {k:e}, slope-deflection {k_exact:e}"
+    );
 }

@@ -7,8 +7,8 @@
 //! Cases: ex1-1, ex1-2, ex2-1, ex2-2, ex2-3 (the contract's section "validation cases").
 use std::io::Write;
 
-use vehicle_bridge::physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath};
 use vehicle_bridge::physics::cases::{channels, PaperCase, CHANNELS};
+use vehicle_bridge::physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath};
 
 fn main() {
     if let Err(message) = run() {
@@ -26,10 +26,15 @@ fn run() -> Result<(), String> {
     let mut path = SolvePath::LowRank;
     let mut i = 0;
     while i < args.len() {
-        let value = |i: usize| args.get(i + 1).cloned().ok_or(format!("{} needs a value", args[i]));
+        let value = |i: usize| {
+            args.get(i + 1)
+                .cloned()
+                .ok_or(format!("{} needs a value", args[i]))
+        };
         match args[i].as_str() {
             "--case" => {
-                case = PaperCase::from_name(&value(i)?).ok_or("unknown case (ex1-1, ex1-2, ex2-1, ex2-2, ex2-3)")?;
+                case = PaperCase::from_name(&value(i)?)
+                    .ok_or("unknown case (ex1-1, ex1-2, ex2-1, ex2-2, ex2-3)")?;
                 i += 1;
             }
             "--dt" => {
@@ -55,7 +60,11 @@ fn run() -> Result<(), String> {
     let sensors = case.sensors();
     let mut sim = Simulation::new(config).map_err(|e| e.to_string())?;
     let mut text = String::from("time");
-    for name in CHANNELS.iter().map(|c| c.to_string()).chain(sensor_names(sensors.len())) {
+    for name in CHANNELS
+        .iter()
+        .map(|c| c.to_string())
+        .chain(sensor_names(sensors.len()))
+    {
         text.push(',');
         text.push_str(&name);
     }
@@ -73,12 +82,15 @@ fn run() -> Result<(), String> {
     row(&sim, &mut text);
     for _ in 0..n {
         let a0 = case.acceleration_at(sim.time());
-        sim.step(interval, &[AccelerationInput::held(a0)]).map_err(|e| e.to_string())?;
+        sim.step(interval, &[AccelerationInput::held(a0)])
+            .map_err(|e| e.to_string())?;
         row(&sim, &mut text);
     }
     match out {
         Some(path) => std::fs::write(&path, text).map_err(|e| format!("{path}: {e}"))?,
-        None => std::io::stdout().write_all(text.as_bytes()).map_err(|e| e.to_string())?,
+        None => std::io::stdout()
+            .write_all(text.as_bytes())
+            .map_err(|e| e.to_string())?,
     }
     Ok(())
 }

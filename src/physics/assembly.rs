@@ -43,7 +43,11 @@ impl BridgeMatrices {
         self.stiffness
             .lower_entries()
             .map(|(i, j, v)| (i, j, k_scale * v))
-            .chain(self.mass.lower_entries().map(|(i, j, v)| (i, j, m_scale * v)))
+            .chain(
+                self.mass
+                    .lower_entries()
+                    .map(|(i, j, v)| (i, j, m_scale * v)),
+            )
             .collect()
     }
 }

@@ -38,8 +38,13 @@ pub const CHANNELS: [&str; 13] = [
 
 impl PaperCase {
     /// All five cases.
-    pub const ALL: [PaperCase; 5] =
-        [PaperCase::Ex1Case1, PaperCase::Ex1Case2, PaperCase::Ex2Case1, PaperCase::Ex2Case2, PaperCase::Ex2Case3];
+    pub const ALL: [PaperCase; 5] = [
+        PaperCase::Ex1Case1,
+        PaperCase::Ex1Case2,
+        PaperCase::Ex2Case1,
+        PaperCase::Ex2Case2,
+        PaperCase::Ex2Case3,
+    ];
 
     /// Parses `ex1-1` … `ex2-3`.
     pub fn from_name(name: &str) -> Option<PaperCase> {
@@ -125,7 +130,8 @@ impl PaperCase {
 pub fn channels(sim: &Simulation, sensors: &[f64]) -> Vec<f64> {
     let v = sim.vehicle(0);
     let mut out = vec![
-        v.motion.d, v.motion.v, v.v3.d, v.phi.d, v.v1.d, v.v2.d, v.u3.d, v.u1.d, v.u2.d, v.r1, v.r2, v.r1x, v.r2x,
+        v.motion.d, v.motion.v, v.v3.d, v.phi.d, v.v1.d, v.v2.d, v.u3.d, v.u1.d, v.u2.d, v.r1,
+        v.r2, v.r1x, v.r2x,
     ];
     for &x in sensors {
         let deck = sim.deck(x);

@@ -20,7 +20,12 @@ pub struct Section {
 
 impl Section {
     /// The paper's section: E = 2e11 Pa, A = 0.2 m², I = 0.03 m⁴, 4e3 kg/m.
-    pub const PAPER: Section = Section { e: 2e11, area: 0.2, inertia: 0.03, mass_per_length: 4e3 };
+    pub const PAPER: Section = Section {
+        e: 2e11,
+        area: 0.2,
+        inertia: 0.03,
+        mass_per_length: 4e3,
+    };
 }
 
 /// The 2-D frame bridge of the contract: a straight continuous deck on piers fixed at their
@@ -62,7 +67,11 @@ impl BridgeConfig {
 
     /// The paper's example 1: one 40 m span on 10 m piers.
     pub fn paper_example1() -> Self {
-        BridgeConfig { n_spans: 1, pier_height: 10.0, ..Self::paper_example2() }
+        BridgeConfig {
+            n_spans: 1,
+            pier_height: 10.0,
+            ..Self::paper_example2()
+        }
     }
 
     /// Deck length `n_spans * span_length` (m).
@@ -223,13 +232,21 @@ impl SimulationConfig {
         section("bridge", &b.deck)?;
         section("pier", &b.pier)?;
         if !(b.damping_ratio.is_finite() && (0.0..1.0).contains(&b.damping_ratio)) {
-            return Err(out_of_range("bridge.dampingRatio", b.damping_ratio, ">= 0 and < 1"));
+            return Err(out_of_range(
+                "bridge.dampingRatio",
+                b.damping_ratio,
+                ">= 0 and < 1",
+            ));
         }
         if self.vehicles.is_empty() {
             return Err(out_of_range("vehicles", 0.0, "at least one vehicle"));
         }
         for (k, v) in self.vehicles.iter().enumerate() {
-            let p = if k == 0 { "vehicle".to_string() } else { format!("vehicle[{}]", k + 1) };
+            let p = if k == 0 {
+                "vehicle".to_string()
+            } else {
+                format!("vehicle[{}]", k + 1)
+            };
             for (name, value) in [
                 ("m1", v.m1),
                 ("m2", v.m2),
@@ -267,7 +284,11 @@ impl SimulationConfig {
 }
 
 fn out_of_range(name: &str, value: f64, allowed: &'static str) -> PhysicsError {
-    PhysicsError::ParamOutOfRange { name: name.to_string(), value, allowed }
+    PhysicsError::ParamOutOfRange {
+        name: name.to_string(),
+        value,
+        allowed,
+    }
 }
 
 fn count(name: &str, n: usize) -> Result<(), PhysicsError> {

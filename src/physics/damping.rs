@@ -23,7 +23,10 @@ pub struct Rayleigh {
 impl Rayleigh {
     /// The coefficients that give ratio `zeta` at `omega1` and `omega2` (rad/s).
     pub fn from_two_frequencies(zeta: f64, omega1: f64, omega2: f64) -> Rayleigh {
-        Rayleigh { mass: 2.0 * zeta * omega1 * omega2 / (omega1 + omega2), stiffness: 2.0 * zeta / (omega1 + omega2) }
+        Rayleigh {
+            mass: 2.0 * zeta * omega1 * omega2 / (omega1 + omega2),
+            stiffness: 2.0 * zeta / (omega1 + omega2),
+        }
     }
 
     /// True when C = 0.
@@ -33,7 +36,10 @@ impl Rayleigh {
 }
 
 /// The `count` lowest natural circular frequencies ω (rad/s) of the bridge, ascending.
-pub fn natural_frequencies(bridge: &BridgeMatrices, count: usize) -> Result<Vec<f64>, PhysicsError> {
+pub fn natural_frequencies(
+    bridge: &BridgeMatrices,
+    count: usize,
+) -> Result<Vec<f64>, PhysicsError> {
     let n = bridge.stiffness.n();
     let count = count.min(n);
     let p = (2 * count).max(count + 8).min(n);
@@ -46,7 +52,8 @@ pub fn natural_frequencies(bridge: &BridgeMatrices, count: usize) -> Result<Vec<
         let (mi, ki) = (bridge.mass.get(i, i), bridge.stiffness.get(i, i));
         x[(i, 0)] = mi;
         for j in 1..p {
-            x[(i, j)] = if ki > 0.0 { mi / ki } else { 1.0 } * ((i * (j + 1)) as f64 * 0.618_034).sin();
+            x[(i, j)] =
+                if ki > 0.0 { mi / ki } else { 1.0 } * ((i * (j + 1)) as f64 * 0.618_034).sin();
         }
     }
     let mut previous = vec![f64::INFINITY; count];
@@ -56,7 +63,9 @@ pub fn natural_frequencies(bridge: &BridgeMatrices, count: usize) -> Result<Vec<
         let mut z = DMatrix::<f64>::zeros(n, p);
         for j in 0..p {
             column.iter_mut().for_each(|c| *c = 0.0);
-            bridge.mass.mul_add(1.0, x.column(j).as_slice(), &mut column);
+            bridge
+                .mass
+                .mul_add(1.0, x.column(j).as_slice(), &mut column);
             k_factor.solve_in_place(&mut column);
             z.column_mut(j).copy_from_slice(&column);
         }
@@ -65,10 +74,13 @@ pub fn natural_frequencies(bridge: &BridgeMatrices, count: usize) -> Result<Vec<
         let mz = apply(&bridge.mass, &z);
         let k_r = symmetrize(z.transpose() * kz);
         let m_r = symmetrize(z.transpose() * mz);
-        let (values, vectors) = generalized_symmetric_eigen(&k_r, &m_r)
-            .ok_or(PhysicsError::NotPositiveDefinite { matrix: "projected bridge mass" })?;
+        let (values, vectors) =
+            generalized_symmetric_eigen(&k_r, &m_r).ok_or(PhysicsError::NotPositiveDefinite {
+                matrix: "projected bridge mass",
+            })?;
         x = z * vectors;
-        let converged = (0..count).all(|i| (values[i] - previous[i]).abs() <= 1e-12 * values[i].abs());
+        let converged =
+            (0..count).all(|i| (values[i] - previous[i]).abs() <= 1e-12 * values[i].abs());
         previous.copy_from_slice(&values[..count]);
         if converged && iteration > 1 {
             return Ok(previous.iter().map(|&l| l.max(0.0).sqrt()).collect());
@@ -92,7 +104,10 @@ fn symmetrize(a: DMatrix<f64>) -> DMatrix<f64> {
 }
 
 /// Eigenvalues (ascending) and M-orthonormal eigenvectors of the dense pencil (K, M), M SPD.
-pub fn generalized_symmetric_eigen(k: &DMatrix<f64>, m: &DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f64>)> {
+pub fn generalized_symmetric_eigen(
+    k: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+) -> Option<(Vec<f64>, DMatrix<f64>)> {
     let l = m.clone().cholesky()?.unpack();
     let l_inv = l.clone().try_inverse()?;
     let a = symmetrize(&l_inv * k * l_inv.transpose());

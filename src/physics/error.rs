@@ -60,17 +60,34 @@ pub enum PhysicsError {
 impl fmt::Display for PhysicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::ParamOutOfRange { name, value, allowed } => {
-                write!(f, "parameter {name} = {value} is out of range (allowed: {allowed})")
+            Self::ParamOutOfRange {
+                name,
+                value,
+                allowed,
+            } => {
+                write!(
+                    f,
+                    "parameter {name} = {value} is out of range (allowed: {allowed})"
+                )
             }
             Self::NotPositiveDefinite { matrix } => {
-                write!(f, "the {matrix} matrix is not positive definite; check the parameters")
+                write!(
+                    f,
+                    "the {matrix} matrix is not positive definite; check the parameters"
+                )
             }
             Self::NonFinite { time } => {
-                write!(f, "the solution diverged (non-finite value) at t = {time} s")
+                write!(
+                    f,
+                    "the solution diverged (non-finite value) at t = {time} s"
+                )
             }
             Self::BadInput { name, value } => write!(f, "input {name} = {value} is not finite"),
-            Self::StateMismatch { what, expected, found } => write!(
+            Self::StateMismatch {
+                what,
+                expected,
+                found,
+            } => write!(
                 f,
                 "state does not fit this model: {what} has {found} entries, expected {expected}"
             ),

@@ -31,7 +31,11 @@ impl AveragedMotion {
             if self.v <= 0.0 && (a_now < 0.0 || (a_now == 0.0 && slope <= 0.0)) {
                 // Stopped: stays until a0 turns positive.
                 self.v = 0.0;
-                let resume = if slope > 0.0 { -a0 / slope } else { f64::INFINITY };
+                let resume = if slope > 0.0 {
+                    -a0 / slope
+                } else {
+                    f64::INFINITY
+                };
                 if resume >= h || resume <= tau {
                     tau = h;
                 } else {
@@ -43,7 +47,11 @@ impl AveragedMotion {
             let stop = first_zero(self.v, a_now, 0.5 * slope, rest);
             let s = stop.unwrap_or(rest);
             self.x += self.v * s + 0.5 * a_now * s * s + slope * s * s * s / 6.0;
-            self.v = if stop.is_some() { 0.0 } else { (self.v + a_now * s + 0.5 * slope * s * s).max(0.0) };
+            self.v = if stop.is_some() {
+                0.0
+            } else {
+                (self.v + a_now * s + 0.5 * slope * s * s).max(0.0)
+            };
             tau += s;
             if stop.is_some() && s <= 0.0 {
                 // Already at rest with a0 ≤ 0 handled above; guard against a zero-length loop.
@@ -51,14 +59,22 @@ impl AveragedMotion {
             }
         }
         let a_end = a0 + slope * h;
-        self.a = if self.v <= 0.0 && a_end <= 0.0 { 0.0 } else { a_end };
+        self.a = if self.v <= 0.0 && a_end <= 0.0 {
+            0.0
+        } else {
+            a_end
+        };
     }
 }
 
 /// The first s in (0, s_max] where v + b·s + c·s² falls to zero from positive values.
 fn first_zero(v: f64, b: f64, c: f64, s_max: f64) -> Option<f64> {
     if v <= 0.0 {
-        return if b < 0.0 || (b == 0.0 && c < 0.0) { Some(0.0) } else { None };
+        return if b < 0.0 || (b == 0.0 && c < 0.0) {
+            Some(0.0)
+        } else {
+            None
+        };
     }
     let speed_end = v + b * s_max + c * s_max * s_max;
     if c == 0.0 {
@@ -82,7 +98,11 @@ mod tests {
 
     #[test]
     fn constant_acceleration_is_exact() {
-        let mut m = AveragedMotion { x: 0.0, v: 30.0, a: 0.0 };
+        let mut m = AveragedMotion {
+            x: 0.0,
+            v: 30.0,
+            a: 0.0,
+        };
         for _ in 0..2000 {
             m.advance(5.0, 0.0, 1e-3);
         }
@@ -92,10 +112,18 @@ mod tests {
 
     #[test]
     fn braking_stops_and_stays() {
-        let mut m = AveragedMotion { x: 0.0, v: 10.0, a: 0.0 };
+        let mut m = AveragedMotion {
+            x: 0.0,
+            v: 10.0,
+            a: 0.0,
+        };
         m.advance(-5.0, 0.0, 3.0);
         assert_eq!(m.v, 0.0);
-        assert!((m.x - 10.0).abs() < 1e-12, "stopping distance v²/2a = 10 m, got {}", m.x);
+        assert!(
+            (m.x - 10.0).abs() < 1e-12,
+            "stopping distance v²/2a = 10 m, got {}",
+            m.x
+        );
         assert_eq!(m.a, 0.0);
         m.advance(-5.0, 0.0, 1.0);
         assert_eq!((m.x, m.v), (10.0, 0.0));
@@ -105,7 +133,11 @@ mod tests {
 
     #[test]
     fn linear_input_is_cubic() {
-        let mut m = AveragedMotion { x: 0.0, v: 20.0, a: 0.0 };
+        let mut m = AveragedMotion {
+            x: 0.0,
+            v: 20.0,
+            a: 0.0,
+        };
         m.advance(1.0, 2.0, 2.0);
         assert!((m.v - (20.0 + 2.0 + 4.0)).abs() < 1e-12);
         assert!((m.x - (40.0 + 2.0 + 8.0 / 3.0)).abs() < 1e-12);
@@ -115,11 +147,19 @@ mod tests {
     fn linear_input_restarts_after_stop() {
         // v0 = 1, a0 = -2 + 2τ: v(τ) = 1 − 2τ + τ²  = (1 − τ)², touches zero at τ = 1 and
         // a0 turns positive there: the vehicle does not stop for longer than an instant.
-        let mut m = AveragedMotion { x: 0.0, v: 1.0, a: 0.0 };
+        let mut m = AveragedMotion {
+            x: 0.0,
+            v: 1.0,
+            a: 0.0,
+        };
         m.advance(-2.0, 2.0, 2.0);
         assert!((m.v - 1.0).abs() < 1e-9, "v = {}", m.v);
         // Stop then restart: v0 = 1, a0 = -4 + 2τ: stops at τ = 2 − √3, restarts at τ = 2.
-        let mut m = AveragedMotion { x: 0.0, v: 1.0, a: 0.0 };
+        let mut m = AveragedMotion {
+            x: 0.0,
+            v: 1.0,
+            a: 0.0,
+        };
         m.advance(-4.0, 2.0, 3.0);
         // after τ = 2: a0 = 2(τ−2), v = (τ−2)² = 1 at τ = 3.
         assert!((m.v - 1.0).abs() < 1e-9, "v = {}", m.v);

@@ -77,9 +77,18 @@ impl Mesh {
     pub fn viaduct(cfg: &BridgeConfig) -> Mesh {
         let n_deck = cfg.n_spans * cfg.elements_per_span;
         let dx = cfg.span_length / cfg.elements_per_span as f64;
-        let mut nodes: Vec<Node> = (0..=n_deck).map(|i| Node { x: i as f64 * dx, z: 0.0 }).collect();
-        let mut elements: Vec<FrameElement> =
-            (0..n_deck).map(|i| FrameElement { nodes: [i, i + 1], section: cfg.deck }).collect();
+        let mut nodes: Vec<Node> = (0..=n_deck)
+            .map(|i| Node {
+                x: i as f64 * dx,
+                z: 0.0,
+            })
+            .collect();
+        let mut elements: Vec<FrameElement> = (0..n_deck)
+            .map(|i| FrameElement {
+                nodes: [i, i + 1],
+                section: cfg.deck,
+            })
+            .collect();
         let mut fixed: Vec<usize> = Vec::new();
         let mut piers = Vec::new();
         let dz = cfg.pier_height / cfg.elements_per_pier as f64;
@@ -90,7 +99,10 @@ impl Mesh {
             // Nodes from the base up, the top one being the deck node.
             let mut chain = Vec::with_capacity(cfg.elements_per_pier + 1);
             for j in 0..cfg.elements_per_pier {
-                nodes.push(Node { x, z: -cfg.pier_height + j as f64 * dz });
+                nodes.push(Node {
+                    x,
+                    z: -cfg.pier_height + j as f64 * dz,
+                });
                 chain.push(base + j);
             }
             chain.push(top);
@@ -98,36 +110,81 @@ impl Mesh {
             let mut pier_elements = Vec::with_capacity(cfg.elements_per_pier);
             for pair in chain.windows(2) {
                 pier_elements.push(elements.len());
-                elements.push(FrameElement { nodes: [pair[0], pair[1]], section: cfg.pier });
+                elements.push(FrameElement {
+                    nodes: [pair[0], pair[1]],
+                    section: cfg.pier,
+                });
             }
-            piers.push(Pier { elements: pier_elements, base_node: base });
+            piers.push(Pier {
+                elements: pier_elements,
+                base_node: base,
+            });
         }
-        let fixed_dofs: Vec<(usize, usize)> =
-            fixed.iter().flat_map(|&n| (0..NODE_DOFS).map(move |d| (n, d))).collect();
+        let fixed_dofs: Vec<(usize, usize)> = fixed
+            .iter()
+            .flat_map(|&n| (0..NODE_DOFS).map(move |d| (n, d)))
+            .collect();
         let deck_x = (0..=n_deck).map(|i| nodes[i].x).collect();
-        Mesh::number(nodes, elements, &fixed_dofs, (0..n_deck).collect(), deck_x, piers)
+        Mesh::number(
+            nodes,
+            elements,
+            &fixed_dofs,
+            (0..n_deck).collect(),
+            deck_x,
+            piers,
+        )
     }
 
     /// A straight single-span beam on the X axis, for verification against closed forms.
     pub fn beam(length: f64, n_elements: usize, section: Section, supports: BeamSupports) -> Mesh {
         let dx = length / n_elements as f64;
-        let nodes: Vec<Node> = (0..=n_elements).map(|i| Node { x: i as f64 * dx, z: 0.0 }).collect();
-        let elements = (0..n_elements).map(|i| FrameElement { nodes: [i, i + 1], section }).collect();
+        let nodes: Vec<Node> = (0..=n_elements)
+            .map(|i| Node {
+                x: i as f64 * dx,
+                z: 0.0,
+            })
+            .collect();
+        let elements = (0..n_elements)
+            .map(|i| FrameElement {
+                nodes: [i, i + 1],
+                section,
+            })
+            .collect();
         let fixed = match supports {
             BeamSupports::SimplySupported => vec![(0, U), (0, W), (n_elements, W)],
             BeamSupports::Cantilever => vec![(0, U), (0, W), (0, THETA)],
         };
         let deck_x = nodes.iter().map(|n| n.x).collect();
-        Mesh::number(nodes, elements, &fixed, (0..n_elements).collect(), deck_x, Vec::new())
+        Mesh::number(
+            nodes,
+            elements,
+            &fixed,
+            (0..n_elements).collect(),
+            deck_x,
+            Vec::new(),
+        )
     }
 
     /// A vertical cantilever from z = −height (clamped) up to z = 0 (free), for verification.
     pub fn cantilever_pier(height: f64, n_elements: usize, section: Section) -> Mesh {
         let dz = height / n_elements as f64;
-        let nodes: Vec<Node> = (0..=n_elements).map(|i| Node { x: 0.0, z: -height + i as f64 * dz }).collect();
-        let elements = (0..n_elements).map(|i| FrameElement { nodes: [i, i + 1], section }).collect();
+        let nodes: Vec<Node> = (0..=n_elements)
+            .map(|i| Node {
+                x: 0.0,
+                z: -height + i as f64 * dz,
+            })
+            .collect();
+        let elements = (0..n_elements)
+            .map(|i| FrameElement {
+                nodes: [i, i + 1],
+                section,
+            })
+            .collect();
         let fixed = [(0, U), (0, W), (0, THETA)];
-        let piers = vec![Pier { elements: (0..n_elements).collect(), base_node: 0 }];
+        let piers = vec![Pier {
+            elements: (0..n_elements).collect(),
+            base_node: 0,
+        }];
         Mesh::number(nodes, elements, &fixed, Vec::new(), vec![0.0], piers)
     }
 
@@ -149,7 +206,15 @@ impl Mesh {
                 }
             }
         }
-        Mesh { nodes, elements, dofs, n_free, deck_elements, deck_x, piers }
+        Mesh {
+            nodes,
+            elements,
+            dofs,
+            n_free,
+            deck_elements,
+            deck_x,
+            piers,
+        }
     }
 
     /// Deck length (m).
@@ -168,7 +233,10 @@ impl Mesh {
     /// Length and direction cosines (cos, sin of the angle from X towards Z) of an element.
     pub fn element_geometry(&self, element: usize) -> (f64, f64, f64) {
         let [a, b] = self.elements[element].nodes;
-        let (dx, dz) = (self.nodes[b].x - self.nodes[a].x, self.nodes[b].z - self.nodes[a].z);
+        let (dx, dz) = (
+            self.nodes[b].x - self.nodes[a].x,
+            self.nodes[b].z - self.nodes[a].z,
+        );
         let length = dx.hypot(dz);
         (length, dx / length, dz / length)
     }

@@ -29,7 +29,7 @@ pub mod newmark;
 pub mod outputs;
 pub mod rigid_link;
 pub mod roughness;
-// pub mod semi_analytical; (merged from the helper)
+pub mod semi_analytical;
 pub mod sparse;
 pub mod state;
 pub mod vehicle;
@@ -39,5 +39,5 @@ pub use coupled::{AccelerationInput, Counters, Simulation};
 pub use error::PhysicsError;
 pub use newmark::NewmarkParams;
 pub use outputs::{DeckResponse, Kin, PierBaseForces, VehicleResponse};
-pub use roughness::RoadProfile;
+pub use roughness::{Iso8608, RoadProfile};
 pub use state::State;

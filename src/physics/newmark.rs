@@ -24,7 +24,10 @@ pub struct NewmarkParams {
 impl NewmarkParams {
     /// The average-acceleration (trapezoidal) rule, β = 1/4, γ = 1/2: unconditionally stable,
     /// second order, no numerical damping. The contract's default.
-    pub const AVERAGE_ACCELERATION: NewmarkParams = NewmarkParams { beta: 0.25, gamma: 0.5 };
+    pub const AVERAGE_ACCELERATION: NewmarkParams = NewmarkParams {
+        beta: 0.25,
+        gamma: 0.5,
+    };
 
     /// Accepts the unconditionally stable range of linear problems: γ ≥ 1/2 and
     /// β ≥ (γ + 1/2)²/4, with γ ≤ 1 and β ≤ 1 (larger values only add damping and error).

@@ -1,5 +1,20 @@
 //! Road irregularity r(x): the road surface elevation above its nominal line (m, positive up),
 //! entering the contact springs as in the paper's Eqs. 13 and 26.
+//!
+//! Besides tables, [`RoadProfile::iso8608`] generates a random profile of ISO 8608 by harmonic
+//! superposition: with the displacement PSD `Gd(n) = Gd(n0)·(n/n0)^(−w)` (n spatial frequency in
+//! cycle/m, n0 = 0.1 cycle/m, waviness w = 2 in ISO 8608),
+//!
+//! ```text
+//! r(x) = Σ_k sqrt(2·Gd(n_k)·Δn)·cos(2π·n_k·x + φ_k),   k = 1..N,
+//! ```
+//!
+//! with N equal bands of width Δn = (n_max − n_min)/N over [n_min, n_max], n_k their centres
+//! and φ_k independent phases uniform on [0, 2π) from a seeded SplitMix64 generator. Its
+//! variance is `Σ Gd(n_k)·Δn ≈ ∫ Gd(n) dn` over the band (for w = 2:
+//! `Gd(n0)·n0²·(1/n_min − 1/n_max)`). [`iso8608_class_gd`] gives Gd(n0) of the classes A–H.
+use std::f64::consts::PI;
+
 use super::error::PhysicsError;
 
 /// A road profile r(x).
@@ -30,10 +45,20 @@ impl RoadProfile {
             return bad(format!("needs at least two points, got {}", x.len()));
         }
         if let Some(i) = (0..x.len()).find(|&i| !x[i].is_finite() || !r[i].is_finite()) {
-            return bad(format!("point {} is not finite: ({}, {})", i + 1, x[i], r[i]));
+            return bad(format!(
+                "point {} is not finite: ({}, {})",
+                i + 1,
+                x[i],
+                r[i]
+            ));
         }
         if let Some(i) = (1..x.len()).find(|&i| x[i] <= x[i - 1]) {
-            return bad(format!("x must increase strictly: x[{}] = {} after {}", i + 1, x[i], x[i - 1]));
+            return bad(format!(
+                "x must increase strictly: x[{}] = {} after {}",
+                i + 1,
+                x[i],
+                x[i - 1]
+            ));
         }
         Ok(RoadProfile::Table { x, r })
     }
@@ -48,7 +73,9 @@ impl RoadProfile {
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
-            let mut fields = line.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|f| !f.is_empty());
+            let mut fields = line
+                .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
+                .filter(|f| !f.is_empty());
             let (a, b) = match (fields.next(), fields.next()) {
                 (Some(a), Some(b)) => (a, b),
                 _ => {
@@ -88,6 +115,170 @@ impl RoadProfile {
                 r[i - 1] + t * (r[i] - r[i - 1])
             }
         }
+    }
+}
+
+/// The reference spatial frequency n0 of ISO 8608 (cycle/m).
+pub const ISO8608_N0: f64 = 0.1;
+
+/// Number of harmonics of an ISO 8608 profile.
+pub const ISO8608_HARMONICS: usize = 1000;
+
+/// An ISO 8608 random road profile: PSD, band, seed and the sampled stretch of road.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Iso8608 {
+    /// Displacement PSD Gd(n0) at n0 = 0.1 cycle/m (m³); see [`iso8608_class_gd`].
+    pub gd_n0: f64,
+    /// Waviness w, the PSD's slope exponent (ISO 8608: 2; allowed 0.5..=4).
+    pub waviness: f64,
+    /// Lowest spatial frequency of the band (cycle/m, > 0).
+    pub n_min: f64,
+    /// Highest spatial frequency of the band (cycle/m, > n_min).
+    pub n_max: f64,
+    /// Seed of the phases: the same seed gives the same profile.
+    pub seed: u64,
+    /// First abscissa of the table (m).
+    pub x_start: f64,
+    /// Last abscissa of the table (m, > x_start).
+    pub x_end: f64,
+    /// Sampling step of the table (m, > 0, at most a quarter of the shortest wavelength 1/n_max).
+    pub dx: f64,
+}
+
+/// Gd(n0) (m³) at n0 = 0.1 cycle/m of the ISO 8608 road classes `A`..`H` (case-insensitive):
+/// the geometric mean of each class, 16e-6 m³ for A and four times more per class
+/// (A 16e-6, B 64e-6, C 256e-6, D 1024e-6, E 4096e-6, F 16384e-6, G 65536e-6, H 262144e-6).
+/// `None` for other letters.
+pub fn iso8608_class_gd(class: char) -> Option<f64> {
+    let index = "ABCDEFGH".find(class.to_ascii_uppercase())?;
+    Some(16e-6 * 4f64.powi(index as i32))
+}
+
+impl Iso8608 {
+    /// Checks the parameters, naming them `roughness.<field>`.
+    pub fn validate(&self) -> Result<(), PhysicsError> {
+        let check = |name: &str, value: f64, ok: bool, allowed: &'static str| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(PhysicsError::ParamOutOfRange {
+                    name: format!("roughness.{name}"),
+                    value,
+                    allowed,
+                })
+            }
+        };
+        check(
+            "gdN0",
+            self.gd_n0,
+            self.gd_n0 >= 0.0 && self.gd_n0 <= 1.0,
+            ">= 0 and <= 1 m^3",
+        )?;
+        check(
+            "waviness",
+            self.waviness,
+            (0.5..=4.0).contains(&self.waviness),
+            ">= 0.5 and <= 4",
+        )?;
+        check(
+            "nMin",
+            self.n_min,
+            self.n_min > 0.0 && self.n_min <= 100.0,
+            "> 0 and <= 100 cycle/m",
+        )?;
+        check(
+            "nMax",
+            self.n_max,
+            self.n_max > self.n_min && self.n_max <= 100.0,
+            "> nMin and <= 100 cycle/m",
+        )?;
+        check(
+            "xStart",
+            self.x_start,
+            self.x_start.abs() < 1e9,
+            "finite, |xStart| < 1e9",
+        )?;
+        check(
+            "xEnd",
+            self.x_end,
+            self.x_end > self.x_start && self.x_end < 1e9,
+            "> xStart and < 1e9",
+        )?;
+        let max_dx = 0.25 / self.n_max;
+        check(
+            "dx",
+            self.dx,
+            self.dx > 0.0 && self.dx <= max_dx,
+            "> 0 and <= 1/(4 nMax)",
+        )?;
+        let points = (self.x_end - self.x_start) / self.dx;
+        check(
+            "dx",
+            self.dx,
+            points <= 1e7,
+            "at most 1e7 table points over [xStart, xEnd]",
+        )
+    }
+
+    /// The harmonics (n_k, amplitude sqrt(2·Gd(n_k)·Δn), phase φ_k) of the profile.
+    pub fn harmonics(&self) -> Vec<(f64, f64, f64)> {
+        let dn = (self.n_max - self.n_min) / ISO8608_HARMONICS as f64;
+        let mut phases = SplitMix64::new(self.seed);
+        (0..ISO8608_HARMONICS)
+            .map(|k| {
+                let n = self.n_min + (k as f64 + 0.5) * dn;
+                let gd = self.gd_n0 * (n / ISO8608_N0).powf(-self.waviness);
+                (n, (2.0 * gd * dn).sqrt(), 2.0 * PI * phases.next_unit())
+            })
+            .collect()
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a small, fast, reproducible 64-bit generator.
+#[derive(Debug, Clone)]
+struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    fn new(seed: u64) -> Self {
+        SplitMix64 { state: seed }
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform on [0, 1) with 53 random bits.
+    fn next_unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+impl RoadProfile {
+    /// An ISO 8608 random profile (see the module doc), sampled every `dx` from `x_start` to
+    /// `x_end` into a [`RoadProfile::Table`] (r = 0 outside it).
+    pub fn iso8608(spec: &Iso8608) -> Result<RoadProfile, PhysicsError> {
+        spec.validate()?;
+        let harmonics = spec.harmonics();
+        let count = ((spec.x_end - spec.x_start) / spec.dx).ceil() as usize + 1;
+        let x: Vec<f64> = (0..count)
+            .map(|i| (spec.x_start + i as f64 * spec.dx).min(spec.x_end))
+            .collect();
+        let r = x
+            .iter()
+            .map(|&xi| {
+                harmonics
+                    .iter()
+                    .map(|&(n, amp, phase)| amp * (2.0 * PI * n * xi + phase).cos())
+                    .sum()
+            })
+            .collect();
+        RoadProfile::table(x, r)
     }
 }
 

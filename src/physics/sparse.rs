@@ -5,7 +5,10 @@
 //! the parameters change. Solves use a scratch buffer allocated once, so they never allocate.
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -23,8 +26,10 @@ pub struct Csc {
 impl Csc {
     /// Builds an `n × n` matrix from (row, col, value) entries; duplicates are summed.
     pub fn from_entries(n: usize, entries: &[(usize, usize, f64)]) -> Csc {
-        let triplets: Vec<Triplet<usize, usize, f64>> =
-            entries.iter().map(|&(row, col, val)| Triplet { row, col, val }).collect();
+        let triplets: Vec<Triplet<usize, usize, f64>> = entries
+            .iter()
+            .map(|&(row, col, val)| Triplet { row, col, val })
+            .collect();
         // Indices come from the mesh numbering, always < n: creation cannot fail.
         let m = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
             .unwrap_or_else(|_| unreachable!("mesh DOF indices are within the matrix"));
@@ -62,19 +67,27 @@ impl Csc {
 
     /// Entry (i, j), zero where not stored (for tests).
     pub fn get(&self, i: usize, j: usize) -> f64 {
-        (self.col_ptr[j]..self.col_ptr[j + 1]).filter(|&k| self.row_idx[k] == i).map(|k| self.values[k]).sum()
+        (self.col_ptr[j]..self.col_ptr[j + 1])
+            .filter(|&k| self.row_idx[k] == i)
+            .map(|k| self.values[k])
+            .sum()
     }
 
     /// The lower triangle as (row, col, value) entries.
     pub fn lower_entries(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         (0..self.n).flat_map(move |j| {
-            (self.col_ptr[j]..self.col_ptr[j + 1]).filter(move |&k| self.row_idx[k] >= j).map(move |k| (self.row_idx[k], j, self.values[k]))
+            (self.col_ptr[j]..self.col_ptr[j + 1])
+                .filter(move |&k| self.row_idx[k] >= j)
+                .map(move |k| (self.row_idx[k], j, self.values[k]))
         })
     }
 
     /// All stored entries as (row, col, value).
     pub fn entries(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
-        (0..self.n).flat_map(move |j| (self.col_ptr[j]..self.col_ptr[j + 1]).map(move |k| (self.row_idx[k], j, self.values[k])))
+        (0..self.n).flat_map(move |j| {
+            (self.col_ptr[j]..self.col_ptr[j + 1])
+                .map(move |k| (self.row_idx[k], j, self.values[k]))
+        })
     }
 }
 
@@ -88,15 +101,24 @@ pub struct Cholesky {
 
 impl std::fmt::Debug for Cholesky {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Cholesky").field("n", &self.n()).field("factor_nnz", &self.values.len()).finish()
+        f.debug_struct("Cholesky")
+            .field("n", &self.n())
+            .field("factor_nnz", &self.values.len())
+            .finish()
     }
 }
 
 impl Cholesky {
     /// Orders (AMD), analyses and factorizes the matrix given by its lower-triangle entries.
-    pub fn new(n: usize, lower: &[(usize, usize, f64)], matrix: &'static str) -> Result<Cholesky, PhysicsError> {
-        let triplets: Vec<Triplet<usize, usize, f64>> =
-            lower.iter().map(|&(row, col, val)| Triplet { row, col, val }).collect();
+    pub fn new(
+        n: usize,
+        lower: &[(usize, usize, f64)],
+        matrix: &'static str,
+    ) -> Result<Cholesky, PhysicsError> {
+        let triplets: Vec<Triplet<usize, usize, f64>> = lower
+            .iter()
+            .map(|&(row, col, val)| Triplet { row, col, val })
+            .collect();
         let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
             .map_err(|_| PhysicsError::NotPositiveDefinite { matrix })?;
         let symbolic = factorize_symbolic_cholesky(
@@ -106,15 +128,24 @@ impl Cholesky {
             CholeskySymbolicParams::default(),
         )
         .map_err(|_| PhysicsError::NotPositiveDefinite { matrix })?;
-        let factor_req = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        let factor_req =
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
         let solve_req = symbolic.solve_in_place_scratch::<f64>(1, Par::Seq);
         let scratch = MemBuffer::new(factor_req.or(solve_req));
-        let mut chol = Cholesky { values: vec![0.0; symbolic.len_val()], symbolic, scratch };
+        let mut chol = Cholesky {
+            values: vec![0.0; symbolic.len_val()],
+            symbolic,
+            scratch,
+        };
         chol.refactor(&a, matrix)?;
         Ok(chol)
     }
 
-    fn refactor(&mut self, a: &SparseColMat<usize, f64>, matrix: &'static str) -> Result<(), PhysicsError> {
+    fn refactor(
+        &mut self,
+        a: &SparseColMat<usize, f64>,
+        matrix: &'static str,
+    ) -> Result<(), PhysicsError> {
         let stack = MemStack::new(&mut self.scratch);
         self.symbolic
             .factorize_numeric_llt(
@@ -145,6 +176,11 @@ impl Cholesky {
         let n = rhs.len();
         let llt = LltRef::<'_, usize, f64>::new(&self.symbolic, &self.values);
         let stack = MemStack::new(&mut self.scratch);
-        llt.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(rhs, n, 1), Par::Seq, stack);
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            stack,
+        );
     }
 }

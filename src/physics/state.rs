@@ -18,7 +18,11 @@ pub struct Dofs {
 impl Dofs {
     /// `n` DOFs at rest.
     pub fn zeros(n: usize) -> Dofs {
-        Dofs { d: vec![0.0; n], v: vec![0.0; n], a: vec![0.0; n] }
+        Dofs {
+            d: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+        }
     }
 
     /// Number of DOFs.
@@ -106,8 +110,15 @@ impl State {
         let n_vehicles = r.len(24)?;
         let mut vehicles = Vec::with_capacity(n_vehicles);
         for _ in 0..n_vehicles {
-            let motion = AveragedMotion { x: r.f64()?, v: r.f64()?, a: r.f64()? };
-            vehicles.push(VehicleState { motion, dofs: r.dofs()? });
+            let motion = AveragedMotion {
+                x: r.f64()?,
+                v: r.f64()?,
+                a: r.f64()?,
+            };
+            vehicles.push(VehicleState {
+                motion,
+                dofs: r.dofs()?,
+            });
         }
         let n_contacts = r.len(24)?;
         let mut contacts = Vec::with_capacity(n_contacts);
@@ -117,12 +128,22 @@ impl State {
                 1 => true,
                 other => return Err(corrupt(&format!("contact flag {other} is not 0 or 1"))),
             };
-            contacts.push(ContactState { on_deck, offset: r.f64()?, force: r.f64()? });
+            contacts.push(ContactState {
+                on_deck,
+                offset: r.f64()?,
+                force: r.f64()?,
+            });
         }
         if r.pos != bytes.len() {
             return Err(corrupt(&format!("{} trailing bytes", bytes.len() - r.pos)));
         }
-        Ok(State { time, steps, bridge, vehicles, contacts })
+        Ok(State {
+            time,
+            steps,
+            bridge,
+            vehicles,
+            contacts,
+        })
     }
 
     /// True when every number in the state is finite.
@@ -130,13 +151,21 @@ impl State {
         let dofs_ok = |d: &Dofs| d.d.iter().chain(&d.v).chain(&d.a).all(|x| x.is_finite());
         self.time.is_finite()
             && dofs_ok(&self.bridge)
-            && self.vehicles.iter().all(|v| dofs_ok(&v.dofs) && v.motion.x.is_finite() && v.motion.v.is_finite())
-            && self.contacts.iter().all(|c| c.force.is_finite() && c.offset.is_finite())
+            && self
+                .vehicles
+                .iter()
+                .all(|v| dofs_ok(&v.dofs) && v.motion.x.is_finite() && v.motion.v.is_finite())
+            && self
+                .contacts
+                .iter()
+                .all(|c| c.force.is_finite() && c.offset.is_finite())
     }
 }
 
 fn corrupt(reason: &str) -> PhysicsError {
-    PhysicsError::CorruptState { reason: reason.to_string() }
+    PhysicsError::CorruptState {
+        reason: reason.to_string(),
+    }
 }
 
 struct Writer<'a>(&'a mut Vec<u8>);
@@ -209,12 +238,27 @@ mod tests {
         State {
             time: 1.25,
             steps: 1250,
-            bridge: Dofs { d: vec![1.0, -2.0], v: vec![0.5, f64::MIN_POSITIVE], a: vec![3.0, -0.0] },
+            bridge: Dofs {
+                d: vec![1.0, -2.0],
+                v: vec![0.5, f64::MIN_POSITIVE],
+                a: vec![3.0, -0.0],
+            },
             vehicles: vec![VehicleState {
-                motion: AveragedMotion { x: 40.0, v: 35.0, a: -5.0 },
+                motion: AveragedMotion {
+                    x: 40.0,
+                    v: 35.0,
+                    a: -5.0,
+                },
                 dofs: Dofs::zeros(7),
             }],
-            contacts: vec![ContactState { on_deck: true, offset: 1e-3, force: 98100.0 }; 4],
+            contacts: vec![
+                ContactState {
+                    on_deck: true,
+                    offset: 1e-3,
+                    force: 98100.0
+                };
+                4
+            ],
         }
     }
 

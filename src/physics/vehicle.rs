@@ -56,7 +56,12 @@ impl Attachment {
                     Direction::Longitudinal => link.along_x(),
                     Direction::Vertical => link.along_z(),
                 };
-                b.dofs.iter().zip(weights).filter(|(_, w)| *w != 0.0).map(|(&d, w)| (d, w)).collect()
+                b.dofs
+                    .iter()
+                    .zip(weights)
+                    .filter(|(_, w)| *w != 0.0)
+                    .map(|(&d, w)| (d, w))
+                    .collect()
             }
         }
     }
@@ -120,7 +125,9 @@ impl VehicleBuilder {
         }
         self.longitudinal.push(d);
         self.vertical.push(d + 1);
-        BodyNode { dofs: [d, d + 1, d + 2] }
+        BodyNode {
+            dofs: [d, d + 1, d + 2],
+        }
     }
 
     /// Adds a wheel node (lumped mass without rotary inertia) with DOFs (u, w).
@@ -136,11 +143,20 @@ impl VehicleBuilder {
 
     /// Adds a spring-damper (Eq. 27) between two attachments along `direction`; a body
     /// attachment is transformed through its rigid link, `Tᵀ S T` (Eq. 31).
-    pub fn spring_damper(&mut self, a: Attachment, b: Attachment, direction: Direction, element: SpringDamper) {
+    pub fn spring_damper(
+        &mut self,
+        a: Attachment,
+        b: Attachment,
+        direction: Direction,
+        element: SpringDamper,
+    ) {
         let ga = a.gather(direction);
         let gb = b.gather(direction);
         // Elongation e = x_a − x_b; S = s·[1 −1; −1 1] becomes s·gᵀg with g = g_a − g_b.
-        let g: Vec<(usize, f64)> = ga.into_iter().chain(gb.into_iter().map(|(d, w)| (d, -w))).collect();
+        let g: Vec<(usize, f64)> = ga
+            .into_iter()
+            .chain(gb.into_iter().map(|(d, w)| (d, -w)))
+            .collect();
         for &(i, wi) in &g {
             for &(j, wj) in &g {
                 self.stiffness.push((i, j, element.k * wi * wj));
@@ -151,8 +167,19 @@ impl VehicleBuilder {
 
     /// Adds a moving wheel element (section 4.1) at a wheel node, `offset` metres behind the
     /// vehicle's reference point.
-    pub fn moving_wheel(&mut self, node: WheelNode, offset: f64, k_vertical: f64, k_longitudinal: f64) {
-        self.wheels.push(WheelContact { offset, node, k_vertical, k_longitudinal });
+    pub fn moving_wheel(
+        &mut self,
+        node: WheelNode,
+        offset: f64,
+        k_vertical: f64,
+        k_longitudinal: f64,
+    ) {
+        self.wheels.push(WheelContact {
+            offset,
+            node,
+            k_vertical,
+            k_longitudinal,
+        });
     }
 
     /// Assembles the matrices.
@@ -201,11 +228,26 @@ pub struct TwoAxleDofs {
 /// on rigid links (at D1 ahead, D2 behind and Hc below the body centre) and two moving wheels.
 pub fn two_axle(p: &TwoAxleVehicleConfig) -> (VehicleModel, TwoAxleDofs) {
     let mut b = VehicleBuilder::new();
-    let body = b.body(LumpedMass { m: p.m3, iy: p.inertia });
+    let body = b.body(LumpedMass {
+        m: p.m3,
+        iy: p.inertia,
+    });
     let front = b.wheel(p.m1);
     let rear = b.wheel(p.m2);
-    let front_link = Attachment::Body(body, RigidLink { dx: p.d1, dz: -p.hc });
-    let rear_link = Attachment::Body(body, RigidLink { dx: -p.d2, dz: -p.hc });
+    let front_link = Attachment::Body(
+        body,
+        RigidLink {
+            dx: p.d1,
+            dz: -p.hc,
+        },
+    );
+    let rear_link = Attachment::Body(
+        body,
+        RigidLink {
+            dx: -p.d2,
+            dz: -p.hc,
+        },
+    );
     let suspension = [
         (front_link, front, Direction::Vertical, p.k1, p.c1),
         (rear_link, rear, Direction::Vertical, p.k2, p.c2),
@@ -246,6 +288,9 @@ impl VehicleModel {
             .lu()
             .solve(&weight)
             .unwrap_or_else(|| nalgebra::DVector::zeros(n));
-        self.wheels.iter().map(|w| -w.k_vertical * q[w.node.dofs[1]]).collect()
+        self.wheels
+            .iter()
+            .map(|w| -w.k_vertical * q[w.node.dofs[1]])
+            .collect()
     }
 }

@@ -49,7 +49,9 @@ impl ContactShape {
     /// The road displacement `N·q` under the wheel for bridge displacements `q`.
     #[inline]
     pub fn apply(&self, q: &[f64]) -> f64 {
-        (0..self.len).map(|k| self.weights[k] * q[self.dofs[k]]).sum()
+        (0..self.len)
+            .map(|k| self.weights[k] * q[self.dofs[k]])
+            .sum()
     }
 
     /// Adds `f·Nᵀ` to a bridge force vector (Eq. 25).

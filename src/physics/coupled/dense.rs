@@ -5,7 +5,9 @@
 /// a pivot vanishes (singular system).
 pub fn lu_solve_in_place(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
     for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs())).unwrap_or(col);
+        let pivot = (col..n)
+            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
+            .unwrap_or(col);
         if a[pivot * n + col] == 0.0 || !a[pivot * n + col].is_finite() {
             return false;
         }
@@ -45,7 +47,9 @@ mod tests {
     fn solves_a_pivoting_system() {
         let mut a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
         let x = [1.0, -2.0, 3.0];
-        let mut b: Vec<f64> = (0..3).map(|i| (0..3).map(|k| a[i * 3 + k] * x[k]).sum()).collect();
+        let mut b: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|k| a[i * 3 + k] * x[k]).sum())
+            .collect();
         assert!(lu_solve_in_place(&mut a, 3, &mut b));
         for i in 0..3 {
             assert!((b[i] - x[i]).abs() < 1e-14);

@@ -66,7 +66,9 @@ impl ColumnCache {
             self.slot_stamp[slot as usize] = self.stamp;
             return 0;
         }
-        let victim = (0..self.slot_dof.len()).min_by_key(|&s| self.slot_stamp[s]).unwrap_or(0);
+        let victim = (0..self.slot_dof.len())
+            .min_by_key(|&s| self.slot_stamp[s])
+            .unwrap_or(0);
         debug_assert!(self.slot_stamp[victim] < self.stamp || self.slot_dof[victim] == usize::MAX);
         if self.slot_dof[victim] != usize::MAX {
             self.dof_slot[self.slot_dof[victim]] = NO_SLOT;
@@ -114,13 +116,23 @@ pub struct ContactWork {
 impl ContactWork {
     /// Scratch for `m` contacts.
     pub fn new(m: usize) -> ContactWork {
-        ContactWork { y: vec![0.0; m], b: vec![0.0; m], h: vec![0.0; m], flexibility: vec![0.0; m * m], system: vec![0.0; m * m] }
+        ContactWork {
+            y: vec![0.0; m],
+            b: vec![0.0; m],
+            h: vec![0.0; m],
+            flexibility: vec![0.0; m * m],
+            system: vec![0.0; m * m],
+        }
     }
 }
 
 /// The constant `H = K − K G K` (row-major m × m) from the vehicles' inverse effective
 /// matrices.
-pub fn contact_coupling(contacts: &[ContactSpec], vehicle_inverse: &[DMatrix<f64>], vehicle_offset: &[usize]) -> Vec<f64> {
+pub fn contact_coupling(
+    contacts: &[ContactSpec],
+    vehicle_inverse: &[DMatrix<f64>],
+    vehicle_offset: &[usize],
+) -> Vec<f64> {
     let m = contacts.len();
     let mut h = vec![0.0; m * m];
     for (c, cc) in contacts.iter().enumerate() {

@@ -26,10 +26,10 @@ use super::assembly::BridgeMatrices;
 use super::config::{SimulationConfig, SolvePath};
 use super::damping::{natural_frequencies, Rayleigh};
 use super::error::PhysicsError;
+use super::kinematics::AveragedMotion;
 use super::mesh::Mesh;
 use super::state::{ContactState, Dofs, State, VehicleState};
 use super::vehicle::{two_axle, Direction, TwoAxleDofs, VehicleModel};
-use super::kinematics::AveragedMotion;
 use operator::StepOperator;
 
 /// The averaged acceleration input of one vehicle over a step: `a0(τ) = a0 + slope·τ` for τ
@@ -132,8 +132,18 @@ impl Simulation {
             let loads = model.static_wheel_loads(config.g);
             for (wheel, load) in model.wheels.iter().zip(loads) {
                 for (direction, k, dof, p) in [
-                    (Direction::Vertical, wheel.k_vertical, wheel.node.dofs[1], load),
-                    (Direction::Longitudinal, wheel.k_longitudinal, wheel.node.dofs[0], 0.0),
+                    (
+                        Direction::Vertical,
+                        wheel.k_vertical,
+                        wheel.node.dofs[1],
+                        load,
+                    ),
+                    (
+                        Direction::Longitudinal,
+                        wheel.k_longitudinal,
+                        wheel.node.dofs[0],
+                        0.0,
+                    ),
                 ] {
                     contacts.push(ContactSpec {
                         vehicle: index,
@@ -146,11 +156,23 @@ impl Simulation {
                 }
             }
             let n = model.n_dofs();
-            vehicles.push(VehicleBlock { model, dofs, offset });
+            vehicles.push(VehicleBlock {
+                model,
+                dofs,
+                offset,
+            });
             offset += n;
         }
         let mut counters = Counters::default();
-        let operator = StepOperator::new(&config, &bridge, rayleigh, &vehicles, &contacts, config.dt, &mut counters)?;
+        let operator = StepOperator::new(
+            &config,
+            &bridge,
+            rayleigh,
+            &vehicles,
+            &contacts,
+            config.dt,
+            &mut counters,
+        )?;
         let n_b = mesh.n_free;
         let m = contacts.len();
         let work = Workspace {
@@ -170,7 +192,11 @@ impl Simulation {
                 .iter()
                 .zip(&config.vehicles)
                 .map(|(b, p)| VehicleState {
-                    motion: AveragedMotion { x: p.x0, v: p.v0, a: 0.0 },
+                    motion: AveragedMotion {
+                        x: p.x0,
+                        v: p.v0,
+                        a: 0.0,
+                    },
                     dofs: Dofs::zeros(b.model.n_dofs()),
                 })
                 .collect(),
@@ -178,7 +204,11 @@ impl Simulation {
                 .iter()
                 .map(|c| {
                     let x = config.vehicles[c.vehicle].x0 - c.wheel_offset;
-                    ContactState { on_deck: mesh.locate_on_deck(x).is_some(), offset: 0.0, force: c.static_force }
+                    ContactState {
+                        on_deck: mesh.locate_on_deck(x).is_some(),
+                        offset: 0.0,
+                        force: c.static_force,
+                    }
                 })
                 .collect(),
         };
@@ -244,21 +274,43 @@ impl Simulation {
             if expected == found {
                 Ok(())
             } else {
-                Err(PhysicsError::StateMismatch { what, expected, found })
+                Err(PhysicsError::StateMismatch {
+                    what,
+                    expected,
+                    found,
+                })
             }
         };
         check("bridge DOFs", self.initial.bridge.len(), state.bridge.len())?;
-        check("bridge velocities", self.initial.bridge.len(), state.bridge.v.len())?;
-        check("bridge accelerations", self.initial.bridge.len(), state.bridge.a.len())?;
-        check("vehicles", self.initial.vehicles.len(), state.vehicles.len())?;
+        check(
+            "bridge velocities",
+            self.initial.bridge.len(),
+            state.bridge.v.len(),
+        )?;
+        check(
+            "bridge accelerations",
+            self.initial.bridge.len(),
+            state.bridge.a.len(),
+        )?;
+        check(
+            "vehicles",
+            self.initial.vehicles.len(),
+            state.vehicles.len(),
+        )?;
         for (a, b) in self.initial.vehicles.iter().zip(&state.vehicles) {
             check("vehicle DOFs", a.dofs.len(), b.dofs.len())?;
             check("vehicle velocities", a.dofs.len(), b.dofs.v.len())?;
             check("vehicle accelerations", a.dofs.len(), b.dofs.a.len())?;
         }
-        check("contacts", self.initial.contacts.len(), state.contacts.len())?;
+        check(
+            "contacts",
+            self.initial.contacts.len(),
+            state.contacts.len(),
+        )?;
         if !state.is_finite() {
-            return Err(PhysicsError::CorruptState { reason: "the state holds non-finite numbers".into() });
+            return Err(PhysicsError::CorruptState {
+                reason: "the state holds non-finite numbers".into(),
+            });
         }
         self.state.clone_from(state);
         Ok(())
@@ -289,10 +341,17 @@ impl Simulation {
     /// would lose all precision in the accelerations).
     pub fn step(&mut self, h: f64, inputs: &[AccelerationInput]) -> Result<(), PhysicsError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(PhysicsError::BadInput { name: "step size", value: h });
+            return Err(PhysicsError::BadInput {
+                name: "step size",
+                value: h,
+            });
         }
         if inputs.len() != self.vehicles.len() {
-            return Err(PhysicsError::StateMismatch { what: "acceleration inputs", expected: self.vehicles.len(), found: inputs.len() });
+            return Err(PhysicsError::StateMismatch {
+                what: "acceleration inputs",
+                expected: self.vehicles.len(),
+                found: inputs.len(),
+            });
         }
         for input in inputs {
             for value in [input.a0, input.slope] {
@@ -311,7 +370,15 @@ impl Simulation {
         let sub = h / n as f64;
         let use_main = (sub - dt).abs() <= SAME_STEP * dt;
         if !use_main && self.other_operator.as_ref().is_none_or(|o| o.dt() != sub) {
-            let op = StepOperator::new(&self.config, &self.bridge, self.rayleigh, &self.vehicles, &self.contacts, sub, &mut self.counters)?;
+            let op = StepOperator::new(
+                &self.config,
+                &self.bridge,
+                self.rayleigh,
+                &self.vehicles,
+                &self.contacts,
+                sub,
+                &mut self.counters,
+            )?;
             self.other_operator = Some(op);
         }
         for i in 0..n {
@@ -322,10 +389,17 @@ impl Simulation {
         Ok(())
     }
 
-    fn substep(&mut self, use_main: bool, sub: f64, tau: f64, inputs: &[AccelerationInput]) -> Result<(), PhysicsError> {
+    fn substep(
+        &mut self,
+        use_main: bool,
+        sub: f64,
+        tau: f64,
+        inputs: &[AccelerationInput],
+    ) -> Result<(), PhysicsError> {
         // The averaged motion to the end of the substep, exactly.
         for (v, input) in self.state.vehicles.iter_mut().zip(inputs) {
-            v.motion.advance(input.a0 + input.slope * tau, input.slope, sub);
+            v.motion
+                .advance(input.a0 + input.slope * tau, input.slope, sub);
         }
         self.update_contacts();
         let operator = match (use_main, self.other_operator.as_mut()) {
@@ -333,17 +407,25 @@ impl Simulation {
             _ => &mut self.operator,
         };
         let time = self.state.time + tau + sub;
-        operator.solve_step(
-            &self.bridge,
-            self.rayleigh,
-            &self.vehicles,
-            &self.contacts,
-            &mut self.state,
-            &mut self.work,
-            &mut self.counters,
-        )
-        .map_err(|_| PhysicsError::NonFinite { time })?;
-        if !self.state.bridge.d.iter().chain(&self.state.bridge.a).all(|x| x.is_finite()) {
+        operator
+            .solve_step(
+                &self.bridge,
+                self.rayleigh,
+                &self.vehicles,
+                &self.contacts,
+                &mut self.state,
+                &mut self.work,
+                &mut self.counters,
+            )
+            .map_err(|_| PhysicsError::NonFinite { time })?;
+        if !self
+            .state
+            .bridge
+            .d
+            .iter()
+            .chain(&self.state.bridge.a)
+            .all(|x| x.is_finite())
+        {
             return Err(PhysicsError::NonFinite { time });
         }
         self.state.steps += 1;
@@ -364,7 +446,11 @@ impl Simulation {
                 if self.config.contact_continuous {
                     // The road under the wheel jumps from one surface to the other at the deck
                     // end; the offset takes up the jump so that the spring force is continuous.
-                    let end = if x < 0.5 * deck_length { 0.0 } else { deck_length };
+                    let end = if x < 0.5 * deck_length {
+                        0.0
+                    } else {
+                        deck_length
+                    };
                     let deck = shape_at(&self.mesh, end, spec.direction)
                         .map(|s| s.apply(&self.state.bridge.d))
                         .unwrap_or(0.0);

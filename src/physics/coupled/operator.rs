@@ -29,15 +29,19 @@ pub struct StepOperator {
     vehicle_solution: Vec<f64>,
 }
 
+/// The factor-once path's constant data.
+#[derive(Debug)]
+struct LowRankData {
+    factor: Cholesky,
+    cache: ColumnCache,
+    vehicle_inverse: Vec<DMatrix<f64>>,
+    coupling: Vec<f64>,
+    work: ContactWork,
+}
+
 #[derive(Debug)]
 enum PathData {
-    LowRank {
-        factor: Cholesky,
-        cache: ColumnCache,
-        vehicle_inverse: Vec<DMatrix<f64>>,
-        coupling: Vec<f64>,
-        work: ContactWork,
-    },
+    LowRank(Box<LowRankData>),
     Monolithic {
         bridge_lower: Vec<(usize, usize, f64)>,
     },
@@ -61,7 +65,9 @@ impl StepOperator {
         let vehicle_effective: Vec<DMatrix<f64>> = vehicles
             .iter()
             .map(|v| {
-                v.model.stiffness_on_ground() + &v.model.mass * coefficients.mass + &v.model.damping * coefficients.damping
+                v.model.stiffness_on_ground()
+                    + &v.model.mass * coefficients.mass
+                    + &v.model.damping * coefficients.damping
             })
             .collect();
         let n_v: usize = vehicles.iter().map(|v| v.model.n_dofs()).sum();
@@ -73,26 +79,32 @@ impl StepOperator {
                 let vehicle_inverse = vehicle_effective
                     .iter()
                     .map(|a| {
-                        a.clone()
-                            .cholesky()
-                            .map(|c| c.inverse())
-                            .ok_or(crate::physics::PhysicsError::NotPositiveDefinite { matrix: "vehicle effective" })
+                        a.clone().cholesky().map(|c| c.inverse()).ok_or(
+                            crate::physics::PhysicsError::NotPositiveDefinite {
+                                matrix: "vehicle effective",
+                            },
+                        )
                     })
                     .collect::<Result<Vec<_>, _>>()?;
                 let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
                 let coupling = contact_coupling(contacts, &vehicle_inverse, &offsets);
                 let wheels = contacts.len() / 2;
-                PathData::LowRank {
+                PathData::LowRank(Box::new(LowRankData {
                     factor,
                     cache: ColumnCache::new(n_b, (12 * wheels).min(n_b).max(1)),
                     vehicle_inverse,
                     coupling,
                     work: ContactWork::new(contacts.len()),
-                }
+                }))
             }
             SolvePath::Monolithic => PathData::Monolithic { bridge_lower },
         };
-        Ok(StepOperator { coefficients, vehicle_effective, path, vehicle_solution: vec![0.0; n_v] })
+        Ok(StepOperator {
+            coefficients,
+            vehicle_effective,
+            path,
+            vehicle_solution: vec![0.0; n_v],
+        })
     }
 
     /// The step length this operator is for.
@@ -124,7 +136,14 @@ impl StepOperator {
             work.rhs_vehicle[spec.vehicle_dof] += spec.k * t;
         }
         match &mut self.path {
-            PathData::LowRank { factor, cache, vehicle_inverse, coupling, work: cw } => {
+            PathData::LowRank(data) => {
+                let LowRankData {
+                    factor,
+                    cache,
+                    vehicle_inverse,
+                    coupling,
+                    work: cw,
+                } = &mut **data;
                 cache.next_step();
                 for shape in &work.shapes {
                     for (dof, _) in shape.entries() {
@@ -134,7 +153,11 @@ impl StepOperator {
                 factor.solve_in_place(&mut work.rhs_bridge);
                 // z = A_v⁻¹ f_v per vehicle, and b = K Eᵀ z.
                 for (v, inv) in vehicles.iter().zip(vehicle_inverse.iter()) {
-                    dense_mul(inv, &work.rhs_vehicle[v.offset..], &mut self.vehicle_solution[v.offset..]);
+                    dense_mul(
+                        inv,
+                        &work.rhs_vehicle[v.offset..],
+                        &mut self.vehicle_solution[v.offset..],
+                    );
                 }
                 for (c, spec) in contacts.iter().enumerate() {
                     cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
@@ -155,7 +178,13 @@ impl StepOperator {
                 work.rhs_vehicle.copy_from_slice(&self.vehicle_solution);
             }
             PathData::Monolithic { bridge_lower } => {
-                monolithic_solve(bridge_lower, &self.vehicle_effective, vehicles, contacts, work)?;
+                monolithic_solve(
+                    bridge_lower,
+                    &self.vehicle_effective,
+                    vehicles,
+                    contacts,
+                    work,
+                )?;
                 counters.numeric_factorizations += 1;
             }
         }
@@ -180,9 +209,18 @@ impl StepOperator {
 }
 
 /// `f_b = M·(p_m + a·p_c) + b·K·p_c` with the Newmark predictors p of the bridge.
-fn bridge_rhs(co: &NewmarkCoefficients, bridge: &BridgeMatrices, rayleigh: Rayleigh, dofs: &Dofs, work: &mut Workspace) {
+fn bridge_rhs(
+    co: &NewmarkCoefficients,
+    bridge: &BridgeMatrices,
+    rayleigh: Rayleigh,
+    dofs: &Dofs,
+    work: &mut Workspace,
+) {
     let n = dofs.len();
-    let (pm, pc) = (&mut work.predictor_mass[..n], &mut work.predictor_damping[..n]);
+    let (pm, pc) = (
+        &mut work.predictor_mass[..n],
+        &mut work.predictor_damping[..n],
+    );
     for i in 0..n {
         let (d, v, a) = (dofs.d[i], dofs.v[i], dofs.a[i]);
         pc[i] = co.damping_predictor(d, v, a);
@@ -191,12 +229,19 @@ fn bridge_rhs(co: &NewmarkCoefficients, bridge: &BridgeMatrices, rayleigh: Rayle
     work.rhs_bridge.iter_mut().for_each(|x| *x = 0.0);
     bridge.mass.mul_add(1.0, pm, &mut work.rhs_bridge);
     if rayleigh.stiffness != 0.0 {
-        bridge.stiffness.mul_add(rayleigh.stiffness, pc, &mut work.rhs_bridge);
+        bridge
+            .stiffness
+            .mul_add(rayleigh.stiffness, pc, &mut work.rhs_bridge);
     }
 }
 
 /// `f_v = M_v·p_m + C_v·p_c − M_v·1_x·a0` per vehicle (inertia of the averaged motion).
-fn vehicle_rhs(co: &NewmarkCoefficients, vehicles: &[VehicleBlock], state: &State, work: &mut Workspace) {
+fn vehicle_rhs(
+    co: &NewmarkCoefficients,
+    vehicles: &[VehicleBlock],
+    state: &State,
+    work: &mut Workspace,
+) {
     for (v, vs) in vehicles.iter().zip(&state.vehicles) {
         let n = v.model.n_dofs();
         let a0 = vs.motion.a;
@@ -204,7 +249,8 @@ fn vehicle_rhs(co: &NewmarkCoefficients, vehicles: &[VehicleBlock], state: &Stat
             let mut f = 0.0;
             for j in 0..n {
                 let (d, vel, acc) = (vs.dofs.d[j], vs.dofs.v[j], vs.dofs.a[j]);
-                f += v.model.mass[(i, j)] * (co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0)
+                f += v.model.mass[(i, j)]
+                    * (co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0)
                     + v.model.damping[(i, j)] * co.damping_predictor(d, vel, acc);
             }
             work.rhs_vehicle[v.offset + i] = f;
@@ -220,11 +266,10 @@ fn dense_mul(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
 }
 
 fn newmark_update(co: &NewmarkCoefficients, dofs: &mut Dofs, d_new: &[f64]) {
-    for i in 0..dofs.len() {
-        let (v1, a1) = co.update(dofs.d[i], dofs.v[i], dofs.a[i], d_new[i]);
-        dofs.d[i] = d_new[i];
-        dofs.v[i] = v1;
-        dofs.a[i] = a1;
+    let Dofs { d, v, a } = dofs;
+    for (((d, v), a), &d1) in d.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(d_new) {
+        let (v1, a1) = co.update(*d, *v, *a, d1);
+        (*d, *v, *a) = (d1, v1, a1);
     }
 }
 
@@ -259,7 +304,12 @@ fn monolithic_solve(
         }
     }
     let mut factor = Cholesky::new(n, &entries, "coupled effective").map_err(|_| SingularStep)?;
-    let mut x: Vec<f64> = work.rhs_bridge.iter().chain(&work.rhs_vehicle).copied().collect();
+    let mut x: Vec<f64> = work
+        .rhs_bridge
+        .iter()
+        .chain(&work.rhs_vehicle)
+        .copied()
+        .collect();
     factor.solve_in_place(&mut x);
     work.rhs_bridge.copy_from_slice(&x[..n_b]);
     work.rhs_vehicle.copy_from_slice(&x[n_b..]);

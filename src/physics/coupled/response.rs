@@ -9,7 +9,11 @@ use crate::physics::state::Dofs;
 use nalgebra::SVector;
 
 fn kin(dofs: &Dofs, i: usize) -> Kin {
-    Kin { d: dofs.d[i], v: dofs.v[i], a: dofs.a[i] }
+    Kin {
+        d: dofs.d[i],
+        v: dofs.v[i],
+        a: dofs.a[i],
+    }
 }
 
 impl Simulation {
@@ -20,10 +24,18 @@ impl Simulation {
         let dofs = &state.dofs;
         let (body, front, rear) = (block.dofs.body, block.dofs.front, block.dofs.rear);
         // Contacts are stored per vehicle, per wheel (front, rear), vertical then longitudinal.
-        let first = self.contacts.iter().position(|c| c.vehicle == k).unwrap_or(0);
+        let first = self
+            .contacts
+            .iter()
+            .position(|c| c.vehicle == k)
+            .unwrap_or(0);
         let force = |i: usize| self.state.contacts[first + i].force;
         VehicleResponse {
-            motion: Kin { d: state.motion.x, v: state.motion.v, a: state.motion.a },
+            motion: Kin {
+                d: state.motion.x,
+                v: state.motion.v,
+                a: state.motion.a,
+            },
             u3: kin(dofs, body.dofs[0]),
             v3: kin(dofs, body.dofs[1]),
             phi: kin(dofs, body.dofs[2]),
@@ -65,13 +77,25 @@ impl Simulation {
         let bending = [dof(a, W), dof(a, THETA), dof(b, W), dof(b, THETA)];
         let axial = [dof(a, U), dof(b, U)];
         let sample = |values: &[f64], weights: &[f64], dofs: &[Option<usize>]| -> f64 {
-            weights.iter().zip(dofs).map(|(w, d)| d.map_or(0.0, |d| w * values[d])).sum()
+            weights
+                .iter()
+                .zip(dofs)
+                .map(|(w, d)| d.map_or(0.0, |d| w * values[d]))
+                .sum()
         };
         let q = &self.state.bridge;
         let section = self.mesh.elements[element].section;
         DeckResponse {
-            w: Kin { d: sample(&q.d, &n, &bending), v: sample(&q.v, &n, &bending), a: sample(&q.a, &n, &bending) },
-            u: Kin { d: sample(&q.d, &lin, &axial), v: sample(&q.v, &lin, &axial), a: sample(&q.a, &lin, &axial) },
+            w: Kin {
+                d: sample(&q.d, &n, &bending),
+                v: sample(&q.v, &n, &bending),
+                a: sample(&q.a, &n, &bending),
+            },
+            u: Kin {
+                d: sample(&q.d, &lin, &axial),
+                v: sample(&q.v, &lin, &axial),
+                a: sample(&q.a, &lin, &axial),
+            },
             moment: section.e * section.inertia * sample(&q.d, &n2, &bending),
         }
     }
@@ -85,12 +109,18 @@ impl Simulation {
         let element = pier.elements[0];
         let (ke, me) = element_matrices(&self.mesh, element);
         let dofs = self.mesh.element_dofs(element);
-        let gather = |values: &[f64]| SVector::<f64, 6>::from_iterator(dofs.iter().map(|d| d.map_or(0.0, |d| values[d])));
+        let gather = |values: &[f64]| {
+            SVector::<f64, 6>::from_iterator(dofs.iter().map(|d| d.map_or(0.0, |d| values[d])))
+        };
         let q = &self.state.bridge;
         let (d, v, a) = (gather(&q.d), gather(&q.v), gather(&q.a));
         let r = self.rayleigh;
         let f = ke * d + (me * r.mass + ke * r.stiffness) * v + me * a;
         // The base is the element's start node (piers are meshed from the base up).
-        PierBaseForces { shear: f[0], axial: f[1], moment: f[2] }
+        PierBaseForces {
+            shear: f[0],
+            axial: f[1],
+            moment: f[2],
+        }
     }
 }

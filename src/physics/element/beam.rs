@@ -16,12 +16,42 @@ pub fn local_stiffness(ea: f64, ei: f64, l: f64) -> Mat6 {
     let b = ei / (l * l * l);
     let (l2, l1) = (l * l, l);
     Mat6::from_row_slice(&[
-        a, 0.0, 0.0, -a, 0.0, 0.0, //
-        0.0, 12.0 * b, 6.0 * l1 * b, 0.0, -12.0 * b, 6.0 * l1 * b, //
-        0.0, 6.0 * l1 * b, 4.0 * l2 * b, 0.0, -6.0 * l1 * b, 2.0 * l2 * b, //
-        -a, 0.0, 0.0, a, 0.0, 0.0, //
-        0.0, -12.0 * b, -6.0 * l1 * b, 0.0, 12.0 * b, -6.0 * l1 * b, //
-        0.0, 6.0 * l1 * b, 2.0 * l2 * b, 0.0, -6.0 * l1 * b, 4.0 * l2 * b,
+        a,
+        0.0,
+        0.0,
+        -a,
+        0.0,
+        0.0, //
+        0.0,
+        12.0 * b,
+        6.0 * l1 * b,
+        0.0,
+        -12.0 * b,
+        6.0 * l1 * b, //
+        0.0,
+        6.0 * l1 * b,
+        4.0 * l2 * b,
+        0.0,
+        -6.0 * l1 * b,
+        2.0 * l2 * b, //
+        -a,
+        0.0,
+        0.0,
+        a,
+        0.0,
+        0.0, //
+        0.0,
+        -12.0 * b,
+        -6.0 * l1 * b,
+        0.0,
+        12.0 * b,
+        -6.0 * l1 * b, //
+        0.0,
+        6.0 * l1 * b,
+        2.0 * l2 * b,
+        0.0,
+        -6.0 * l1 * b,
+        4.0 * l2 * b,
     ])
 }
 
@@ -32,12 +62,42 @@ pub fn local_consistent_mass(m: f64, l: f64) -> Mat6 {
     let b = m * l / 420.0;
     let l2 = l * l;
     Mat6::from_row_slice(&[
-        2.0 * a, 0.0, 0.0, a, 0.0, 0.0, //
-        0.0, 156.0 * b, 22.0 * l * b, 0.0, 54.0 * b, -13.0 * l * b, //
-        0.0, 22.0 * l * b, 4.0 * l2 * b, 0.0, 13.0 * l * b, -3.0 * l2 * b, //
-        a, 0.0, 0.0, 2.0 * a, 0.0, 0.0, //
-        0.0, 54.0 * b, 13.0 * l * b, 0.0, 156.0 * b, -22.0 * l * b, //
-        0.0, -13.0 * l * b, -3.0 * l2 * b, 0.0, -22.0 * l * b, 4.0 * l2 * b,
+        2.0 * a,
+        0.0,
+        0.0,
+        a,
+        0.0,
+        0.0, //
+        0.0,
+        156.0 * b,
+        22.0 * l * b,
+        0.0,
+        54.0 * b,
+        -13.0 * l * b, //
+        0.0,
+        22.0 * l * b,
+        4.0 * l2 * b,
+        0.0,
+        13.0 * l * b,
+        -3.0 * l2 * b, //
+        a,
+        0.0,
+        0.0,
+        2.0 * a,
+        0.0,
+        0.0, //
+        0.0,
+        54.0 * b,
+        13.0 * l * b,
+        0.0,
+        156.0 * b,
+        -22.0 * l * b, //
+        0.0,
+        -13.0 * l * b,
+        -3.0 * l2 * b,
+        0.0,
+        -22.0 * l * b,
+        4.0 * l2 * b,
     ])
 }
 
@@ -57,7 +117,14 @@ pub fn rotation(c: f64, s: f64) -> Mat6 {
 }
 
 /// Global stiffness and consistent mass `(Tᵀ k T, Tᵀ m T)` of an element.
-pub fn global_matrices(ea: f64, ei: f64, mass_per_length: f64, l: f64, c: f64, s: f64) -> (Mat6, Mat6) {
+pub fn global_matrices(
+    ea: f64,
+    ei: f64,
+    mass_per_length: f64,
+    l: f64,
+    c: f64,
+    s: f64,
+) -> (Mat6, Mat6) {
     let t = rotation(c, s);
     let k = t.transpose() * local_stiffness(ea, ei, l) * t;
     let m = t.transpose() * local_consistent_mass(mass_per_length, l) * t;
@@ -83,7 +150,11 @@ mod tests {
             SVector::<f64, 6>::from_row_slice(&[0.0, 0.0, 1.0, -dz, dx, 1.0]),
         ];
         for mode in modes {
-            assert!((k * mode).norm() <= 1e-9 * k.norm(), "rigid mode gives force {}", (k * mode).norm());
+            assert!(
+                (k * mode).norm() <= 1e-9 * k.norm(),
+                "rigid mode gives force {}",
+                (k * mode).norm()
+            );
         }
     }
 

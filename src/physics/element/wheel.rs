@@ -16,14 +16,36 @@
 pub fn hermite(s: f64, l: f64) -> [f64; 4] {
     let xi = s / l;
     let (xi2, xi3) = (xi * xi, xi * xi * xi);
-    [1.0 - 3.0 * xi2 + 2.0 * xi3, l * (xi - 2.0 * xi2 + xi3), 3.0 * xi2 - 2.0 * xi3, l * (xi3 - xi2)]
+    [
+        1.0 - 3.0 * xi2 + 2.0 * xi3,
+        l * (xi - 2.0 * xi2 + xi3),
+        3.0 * xi2 - 2.0 * xi3,
+        l * (xi3 - xi2),
+    ]
+}
+
+/// First derivatives dN/ds of the Hermite functions (the deck slope under a wheel).
+pub fn hermite_derivative(s: f64, l: f64) -> [f64; 4] {
+    let xi = s / l;
+    let xi2 = xi * xi;
+    [
+        (-6.0 * xi + 6.0 * xi2) / l,
+        1.0 - 4.0 * xi + 3.0 * xi2,
+        (6.0 * xi - 6.0 * xi2) / l,
+        3.0 * xi2 - 2.0 * xi,
+    ]
 }
 
 /// Second derivatives d²N/ds² of the Hermite functions (for the bending moment EI·w'').
 pub fn hermite_second_derivative(s: f64, l: f64) -> [f64; 4] {
     let xi = s / l;
     let l2 = l * l;
-    [(-6.0 + 12.0 * xi) / l2, (-4.0 + 6.0 * xi) / l, (6.0 - 12.0 * xi) / l2, (6.0 * xi - 2.0) / l]
+    [
+        (-6.0 + 12.0 * xi) / l2,
+        (-4.0 + 6.0 * xi) / l,
+        (6.0 - 12.0 * xi) / l2,
+        (6.0 * xi - 2.0) / l,
+    ]
 }
 
 /// Linear shape functions at `s` of an element of length `l` for (u₁, u₂).
@@ -59,6 +81,9 @@ mod tests {
             let n = hermite(s, l);
             let interp: f64 = (0..4).map(|i| n[i] * q[i]).sum();
             assert!((interp - w(s)).abs() < 1e-13);
+            let n1 = hermite_derivative(s, l);
+            let slope: f64 = (0..4).map(|i| n1[i] * q[i]).sum();
+            assert!((slope - dw(s)).abs() < 1e-12);
             let n2 = hermite_second_derivative(s, l);
             let curv: f64 = (0..4).map(|i| n2[i] * q[i]).sum();
             assert!((curv - (2.0 * c + 6.0 * d * s)).abs() < 1e-12);

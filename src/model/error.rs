@@ -1,0 +1,140 @@
+//! Errors of the FMI semantics layer. Each carries the data needed for a useful log
+//! message; the C layer turns them into `fmi2Error` (or `fmi2Fatal`) and logs the message.
+use super::state_machine::FmiState;
+use super::variables::VarType;
+use crate::physics::PhysicsError;
+use std::fmt;
+
+/// Everything that can go wrong in an FMI call.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModelError {
+    /// An error of the physics core (parameter ranges, divergence, state mismatch).
+    Physics(PhysicsError),
+    /// The function may not be called in the current state.
+    IllegalCall {
+        /// C function name.
+        function: &'static str,
+        /// State of the instance.
+        state: FmiState,
+    },
+    /// A value reference that is not in the table.
+    UnknownValueReference {
+        /// The reference.
+        vr: u32,
+        /// The type the caller asked for.
+        ty: VarType,
+    },
+    /// A value reference of a variable of another type.
+    WrongType {
+        /// Variable name.
+        name: &'static str,
+        /// The type the caller asked for.
+        requested: VarType,
+        /// The variable's type.
+        actual: VarType,
+    },
+    /// The variable cannot be set now (outputs never; fixed parameters only before
+    /// `fmi2ExitInitializationMode`).
+    NotSettable {
+        /// Variable name.
+        name: &'static str,
+        /// Why not.
+        reason: &'static str,
+    },
+    /// A Real value that is NaN or infinite.
+    NotFinite {
+        /// Variable name.
+        name: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A parameter outside its allowed range (checked at `fmi2ExitInitializationMode`).
+    Parameter {
+        /// Variable name.
+        name: &'static str,
+        /// The value, formatted.
+        value: String,
+        /// The allowed range, in words.
+        allowed: String,
+    },
+    /// A resource (road profile file) could not be located or read.
+    Resource {
+        /// What went wrong, with the path.
+        reason: String,
+    },
+    /// A malformed `file:` URI.
+    BadUri {
+        /// The URI.
+        uri: String,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
+    /// A bad argument of a call (step size, communication point, null pointer, order).
+    Argument {
+        /// C function name.
+        function: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A feature this FMU does not provide.
+    Unsupported {
+        /// C function name.
+        function: &'static str,
+        /// Why, with the relevant capability flag.
+        reason: &'static str,
+    },
+    /// Serialized FMU-state bytes that are corrupt, truncated or from another FMU.
+    Snapshot {
+        /// What is wrong.
+        reason: String,
+    },
+    /// A call that needs the simulation before it exists.
+    NoSimulation {
+        /// C function name.
+        function: &'static str,
+    },
+}
+
+impl From<PhysicsError> for ModelError {
+    fn from(e: PhysicsError) -> Self {
+        ModelError::Physics(e)
+    }
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Physics(e) => write!(f, "{e}"),
+            Self::IllegalCall { function, state } => write!(
+                f,
+                "{function} is not allowed in state {} (see the FMI 2.0 co-simulation state machine)",
+                state.name()
+            ),
+            Self::UnknownValueReference { vr, ty } => {
+                write!(f, "unknown value reference {vr} (of type {})", ty.name())
+            }
+            Self::WrongType { name, requested, actual } => write!(
+                f,
+                "variable {name} is of type {}, not {}",
+                actual.name(),
+                requested.name()
+            ),
+            Self::NotSettable { name, reason } => write!(f, "variable {name} cannot be set: {reason}"),
+            Self::NotFinite { name, value } => write!(f, "variable {name} = {value} is not finite"),
+            Self::Parameter { name, value, allowed } => {
+                write!(f, "parameter {name} = {value} is out of range (allowed: {allowed})")
+            }
+            Self::Resource { reason } => write!(f, "resource error: {reason}"),
+            Self::BadUri { uri, reason } => write!(f, "bad file URI \"{uri}\": {reason}"),
+            Self::Argument { function, reason } => write!(f, "{function}: {reason}"),
+            Self::Unsupported { function, reason } => write!(f, "{function} is not supported: {reason}"),
+            Self::Snapshot { reason } => write!(f, "invalid FMU state: {reason}"),
+            Self::NoSimulation { function } => write!(
+                f,
+                "{function}: the simulation does not exist (it is built at fmi2EnterInitializationMode/fmi2ExitInitializationMode)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}

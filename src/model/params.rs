@@ -1,0 +1,246 @@
+//! Parameter values to a physics [`SimulationConfig`], validated when the simulation is built
+//! (`fmi2ExitInitializationMode`, or the first read of an output in initialization mode).
+//! Every error names the variable, its value and the allowed range.
+//!
+//! The physics' own [`SimulationConfig::validate`] checks the physical parameters (it names
+//! them as the FMU variables); this module checks what the FMU adds: integer ranges, the
+//! sensor positions, the road profile parameters.
+//!
+//! Random road (`road.Gd > 0`): an ISO 8608 profile of waviness 2 between `road.nMin` and
+//! `road.nMax`, sampled every `dx = 1 / (8 nMax)` from `min(0, x0) - D - 10 m` to
+//! `max(deck length, x0) + 200 m`.
+use super::error::ModelError;
+use crate::physics::Iso8608;
+use super::uri::resolve_resource;
+use super::values::Values;
+use super::variables::Vr;
+use crate::physics::{
+    BridgeConfig, NewmarkParams, RoadProfile, Section, SimulationConfig, SolvePath,
+    TwoAxleVehicleConfig,
+};
+use std::path::Path;
+
+/// Largest number of road profile samples generated for a random profile.
+pub const MAX_PROFILE_SAMPLES: f64 = 1e7;
+
+fn param_err(vr: Vr, value: impl ToString, allowed: &str) -> ModelError {
+    ModelError::Parameter {
+        name: vr.name(),
+        value: value.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+fn count(values: &Values, vr: Vr) -> Result<usize, ModelError> {
+    let n = values.integer(vr);
+    if (1..=100_000).contains(&n) {
+        Ok(n as usize)
+    } else {
+        Err(param_err(vr, n, ">= 1 and <= 100000"))
+    }
+}
+
+fn section(values: &Values, e: Vr, a: Vr, i: Vr, m: Vr) -> Section {
+    Section {
+        e: values.real(e),
+        area: values.real(a),
+        inertia: values.real(i),
+        mass_per_length: values.real(m),
+    }
+}
+
+fn vehicle(v: &Values) -> TwoAxleVehicleConfig {
+    TwoAxleVehicleConfig {
+        m1: v.real(Vr::VehicleM1),
+        m2: v.real(Vr::VehicleM2),
+        m3: v.real(Vr::VehicleM3),
+        inertia: v.real(Vr::VehicleI),
+        d1: v.real(Vr::VehicleD1),
+        d2: v.real(Vr::VehicleD2),
+        hc: v.real(Vr::VehicleHc),
+        k1: v.real(Vr::VehicleK1),
+        k2: v.real(Vr::VehicleK2),
+        kx1: v.real(Vr::VehicleKx1),
+        kx2: v.real(Vr::VehicleKx2),
+        c1: v.real(Vr::VehicleC1),
+        c2: v.real(Vr::VehicleC2),
+        cx1: v.real(Vr::VehicleCx1),
+        cx2: v.real(Vr::VehicleCx2),
+        contact_k1: v.real(Vr::VehicleContactK1),
+        contact_k2: v.real(Vr::VehicleContactK2),
+        contact_kx1: v.real(Vr::VehicleContactK1x),
+        contact_kx2: v.real(Vr::VehicleContactK2x),
+        x0: v.real(Vr::VehicleX0),
+        v0: v.real(Vr::VehicleV0),
+    }
+}
+
+fn check_sensors(values: &Values, deck_length: f64) -> Result<(), ModelError> {
+    for vr in [Vr::Sensor1X, Vr::Sensor2X, Vr::Sensor3X, Vr::Sensor4X] {
+        let x = values.real(vr);
+        if !(x.is_finite() && (0.0..=deck_length).contains(&x)) {
+            return Err(param_err(
+                vr,
+                x,
+                &format!(">= 0 and <= deck length = {deck_length} m"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn road(
+    values: &Values,
+    resources: Option<&Path>,
+    cfg: &SimulationConfig,
+) -> Result<RoadProfile, ModelError> {
+    let gd = values.real(Vr::RoadGd);
+    if !(gd.is_finite() && (0.0..=1.0).contains(&gd)) {
+        return Err(param_err(Vr::RoadGd, gd, ">= 0 and <= 1 m3"));
+    }
+    let file = values.string(Vr::RoadProfileFile);
+    if !file.is_empty() {
+        if gd > 0.0 {
+            return Err(param_err(Vr::RoadGd, gd, "0 when road.profileFile is set"));
+        }
+        let path = resolve_resource(file, resources)?;
+        let text = std::fs::read_to_string(&path).map_err(|e| ModelError::Resource {
+            reason: format!("cannot read road.profileFile \"{}\": {e}", path.display()),
+        })?;
+        return Ok(RoadProfile::parse_csv(&text)?);
+    }
+    if gd == 0.0 {
+        return Ok(RoadProfile::Flat);
+    }
+    let (n_min, n_max) = (values.real(Vr::RoadNMin), values.real(Vr::RoadNMax));
+    if !(n_min.is_finite() && n_min > 0.0) {
+        return Err(param_err(Vr::RoadNMin, n_min, "> 0 cycle/m"));
+    }
+    if !(n_max.is_finite() && n_max > n_min && n_max <= 1e3) {
+        return Err(param_err(
+            Vr::RoadNMax,
+            n_max,
+            "> road.nMin and <= 1000 cycle/m",
+        ));
+    }
+    let seed = values.integer(Vr::RoadSeed);
+    if seed < 0 {
+        return Err(param_err(Vr::RoadSeed, seed, ">= 0"));
+    }
+    let veh = &cfg.vehicles[0];
+    let x_start = veh.x0.min(0.0) - veh.wheel_base() - 10.0;
+    let x_end = cfg.bridge.deck_length().max(veh.x0) + 200.0;
+    let dx = 1.0 / (8.0 * n_max);
+    if (x_end - x_start) / dx > MAX_PROFILE_SAMPLES {
+        return Err(param_err(
+            Vr::RoadNMax,
+            n_max,
+            "small enough for at most 1e7 profile samples over the run (dx = 1/(8 nMax))",
+        ));
+    }
+    Ok(RoadProfile::iso8608(&Iso8608 {
+        gd_n0: gd,
+        waviness: 2.0,
+        n_min,
+        n_max,
+        seed: seed as u64,
+        x_start,
+        x_end,
+        dx,
+    })?)
+}
+
+/// Builds and validates the simulation configuration from the parameter values.
+/// `resources` is the FMU's resources folder, for a relative `road.profileFile`.
+pub fn build_config(
+    values: &Values,
+    resources: Option<&Path>,
+) -> Result<SimulationConfig, ModelError> {
+    let bridge = BridgeConfig {
+        n_spans: count(values, Vr::BridgeNSpans)?,
+        span_length: values.real(Vr::BridgeSpanLength),
+        pier_height: values.real(Vr::BridgePierHeight),
+        elements_per_span: count(values, Vr::BridgeElementsPerSpan)?,
+        elements_per_pier: count(values, Vr::BridgeElementsPerPier)?,
+        deck: section(
+            values,
+            Vr::BridgeE,
+            Vr::BridgeA,
+            Vr::BridgeI,
+            Vr::BridgeMassPerLength,
+        ),
+        pier: section(
+            values,
+            Vr::PierE,
+            Vr::PierA,
+            Vr::PierI,
+            Vr::PierMassPerLength,
+        ),
+        damping_ratio: values.real(Vr::BridgeDampingRatio),
+    };
+    let mut cfg = SimulationConfig {
+        bridge,
+        vehicles: vec![vehicle(values)],
+        newmark: NewmarkParams {
+            beta: values.real(Vr::SolverBeta),
+            gamma: values.real(Vr::SolverGamma),
+        },
+        dt: values.real(Vr::SolverDt),
+        g: values.real(Vr::G),
+        contact_continuous: values.boolean(Vr::ContactContinuous),
+        roughness: RoadProfile::Flat,
+        solve_path: SolvePath::LowRank,
+    };
+    cfg.validate()?;
+    check_sensors(values, cfg.bridge.deck_length())?;
+    cfg.roughness = road(values, resources, &cfg)?;
+    Ok(cfg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::values::Value;
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_paper_example() {
+        let cfg = build_config(&Values::defaults(), None).unwrap();
+        assert_eq!(cfg, SimulationConfig::paper_example2());
+    }
+
+    #[test]
+    fn errors_name_the_variable() {
+        let cases = [
+            (Vr::BridgeNSpans, Value::Integer(0), "bridge.nSpans = 0"),
+            (Vr::VehicleM1, Value::Real(-1.0), "vehicle.m1 = -1"),
+            (Vr::Sensor3X, Value::Real(500.0), "sensor[3].x = 500"),
+            (Vr::RoadGd, Value::Real(-1.0), "road.Gd = -1"),
+            (Vr::RoadSeed, Value::Integer(-3), "road.seed"),
+        ];
+        for (vr, value, expected) in cases {
+            let mut v = Values::defaults();
+            v.set(vr, value);
+            if vr == Vr::RoadSeed {
+                v.set(Vr::RoadGd, Value::Real(1e-6));
+            }
+            let msg = build_config(&v, None).unwrap_err().to_string();
+            assert!(msg.contains(expected), "{msg}");
+            assert!(msg.contains("allowed"), "{msg}");
+        }
+    }
+
+    #[test]
+    fn profile_file_relative_to_resources() {
+        let dir = std::env::temp_dir().join(format!("vb_params_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("road.csv"), "# x, r\n0, 0\n10, 0.001\n200, 0\n").unwrap();
+        let mut v = Values::defaults();
+        v.set(Vr::RoadProfileFile, Value::String("road.csv".into()));
+        let cfg = build_config(&v, Some(&dir)).unwrap();
+        assert_ne!(cfg.roughness, RoadProfile::Flat);
+        v.set(Vr::RoadProfileFile, Value::String("missing.csv".into()));
+        let msg = build_config(&v, Some(&dir)).unwrap_err().to_string();
+        assert!(msg.contains("missing.csv"), "{msg}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,231 @@
+//! Test harness shared by the `tests/fmi_*.rs` files: an instance wrapper calling the
+//! exported C functions directly, and a logger callback that records every message.
+//!
+//! The logger: stable Rust cannot define a C-variadic function, so the recorder is a
+//! non-variadic `extern "C" fn(env, name, status, category, fmt, arg)` and is passed through
+//! the variadic `fmi2CallbackLogger` type. The FMU always calls the logger with the format
+//! `"%s"` and exactly one `char*` after it, and on x86_64 (SysV and Windows) and aarch64 Linux
+//! a variadic call passes that pointer exactly where the non-variadic callee reads its sixth
+//! argument. (Apple arm64 passes variadic arguments on the stack; these tests are not built
+//! there.)
+#![allow(dead_code)]
+#![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+use vehicle_bridge::fmi2::exports::*;
+use vehicle_bridge::fmi2::types::*;
+use vehicle_bridge::model::variables::{by_name, Vr};
+
+/// One logged message.
+#[derive(Debug, Clone)]
+pub struct Record {
+    pub instance: String,
+    pub status: fmi2Status,
+    pub category: String,
+    pub message: String,
+}
+
+/// The recorder behind `componentEnvironment`.
+#[derive(Default)]
+pub struct Log(pub Mutex<Vec<Record>>);
+
+unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        "<NULL>".into()
+    } else {
+        // SAFETY: the FMU passes NUL-terminated strings.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+extern "C" fn record(
+    env: *mut c_void,
+    name: *const c_char,
+    status: fmi2Status,
+    category: *const c_char,
+    fmt: *const c_char,
+    arg: *const c_char,
+) {
+    // SAFETY: env is the &Log given in `callbacks`, alive as long as the instance; the strings
+    // are NUL-terminated for the duration of the call.
+    unsafe {
+        let log = &*(env as *const Log);
+        assert_eq!(text(fmt), "%s", "the FMU must log with the format \"%s\"");
+        let r = Record {
+            instance: text(name),
+            status,
+            category: text(category),
+            message: text(arg),
+        };
+        log.0.lock().unwrap().push(r);
+    }
+}
+
+type Recorder = extern "C" fn(
+    *mut c_void,
+    *const c_char,
+    fmi2Status,
+    *const c_char,
+    *const c_char,
+    *const c_char,
+);
+
+/// Callbacks logging into `log`.
+pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    // SAFETY: see the module docs: same ABI for the one pointer argument after the format.
+    let logger = unsafe {
+        std::mem::transmute::<
+            Recorder,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(record)
+    };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+pub fn guid() -> CString {
+    CString::new(vehicle_bridge::model::guid()).unwrap()
+}
+
+pub fn vr(name: &str) -> u32 {
+    by_name(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr as u32
+}
+
+/// One instance with its own recorder.
+pub struct Fmu {
+    pub c: fmi2Component,
+    pub log: Box<Log>,
+}
+
+impl Fmu {
+    pub fn try_new(
+        name: &str,
+        guid: &CStr,
+        resources: Option<&str>,
+        logging_on: bool,
+    ) -> Result<Fmu, Vec<Record>> {
+        let log = Box::new(Log::default());
+        let cb = callbacks(&log);
+        let name = CString::new(name).unwrap();
+        let res = resources.map(|r| CString::new(r).unwrap());
+        let res_ptr = res.as_ref().map_or(std::ptr::null(), |r| r.as_ptr());
+        // SAFETY: valid strings and callbacks; the log outlives the instance (dropped after free).
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                res_ptr,
+                &cb,
+                fmi2False,
+                fmi2Boolean::from(logging_on),
+            )
+        };
+        if c.is_null() {
+            Err(log.0.lock().unwrap().clone())
+        } else {
+            Ok(Fmu { c, log })
+        }
+    }
+
+    pub fn new(name: &str) -> Fmu {
+        Self::try_new(name, &guid(), None, false)
+            .unwrap_or_else(|log| panic!("instantiate failed: {log:?}"))
+    }
+
+    /// Instantiated, set up from t = 0 and initialized.
+    pub fn ready(name: &str) -> Fmu {
+        let f = Fmu::new(name);
+        f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+        f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+        f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
+        f
+    }
+
+    pub fn ok(&self, s: fmi2Status) {
+        assert_eq!(s, fmi2Status::fmi2OK, "log: {:#?}", self.records());
+    }
+
+    pub fn records(&self) -> Vec<Record> {
+        self.log.0.lock().unwrap().clone()
+    }
+
+    pub fn errors(&self) -> Vec<String> {
+        self.records()
+            .into_iter()
+            .filter(|r| r.status == fmi2Status::fmi2Error)
+            .map(|r| r.message)
+            .collect()
+    }
+
+    pub fn last_error(&self) -> String {
+        self.errors().pop().unwrap_or_default()
+    }
+
+    pub fn set_real(&self, name: &str, x: f64) -> fmi2Status {
+        // SAFETY: one-element arrays.
+        unsafe { fmi2SetReal(self.c, &vr(name), 1, &x) }
+    }
+
+    pub fn set_integer(&self, name: &str, x: i32) -> fmi2Status {
+        // SAFETY: one-element arrays.
+        unsafe { fmi2SetInteger(self.c, &vr(name), 1, &x) }
+    }
+
+    pub fn get_real(&self, name: &str) -> Result<f64, fmi2Status> {
+        let mut x = f64::NAN;
+        // SAFETY: one-element arrays.
+        match unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut x) } {
+            fmi2Status::fmi2OK => Ok(x),
+            s => Err(s),
+        }
+    }
+
+    pub fn real(&self, name: &str) -> f64 {
+        self.get_real(name)
+            .unwrap_or_else(|s| panic!("GetReal({name}) = {s:?}: {:#?}", self.records()))
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
+    }
+
+    /// All Real outputs, bit patterns, in table order.
+    pub fn output_bits(&self) -> Vec<u64> {
+        let vrs: Vec<u32> = vehicle_bridge::model::variables::VARIABLES
+            .iter()
+            .filter(|v| v.spec.causality == vehicle_bridge::model::variables::Causality::Output)
+            .map(|v| v.vr as u32)
+            .collect();
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: arrays of equal length.
+        self.ok(unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) });
+        out.iter().map(|x| x.to_bits()).collect()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: c came from fmi2Instantiate and is freed once.
+        unsafe { fmi2FreeInstance(self.c) };
+    }
+}
+
+/// A value reference that is not in the table.
+pub const BAD_VR: u32 = 9999;
+const _: () = assert!((Vr::Pier4M as u32) < BAD_VR);
