@@ -10,10 +10,10 @@
 //! `road.nMax`, sampled every `dx = 1 / (8 nMax)` from `min(0, x0) - D - 10 m` to
 //! `max(deck length, x0) + 200 m`.
 use super::error::ModelError;
-use crate::physics::Iso8608;
 use super::uri::resolve_resource;
 use super::values::Values;
 use super::variables::Vr;
+use crate::physics::Iso8608;
 use crate::physics::{
     BridgeConfig, NewmarkParams, RoadProfile, Section, SimulationConfig, SolvePath,
     TwoAxleVehicleConfig,

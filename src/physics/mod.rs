@@ -32,6 +32,7 @@ pub mod roughness;
 pub mod semi_analytical;
 pub mod sparse;
 pub mod state;
+pub mod validation;
 pub mod vehicle;
 
 pub use config::{BridgeConfig, Section, SimulationConfig, SolvePath, TwoAxleVehicleConfig};

@@ -14,6 +14,7 @@
 //! assert!(v.r1x > 0.0); // braking pushes the deck forward
 //! ```
 mod contact;
+mod crossing;
 mod dense;
 mod low_rank;
 mod operator;
@@ -77,7 +78,10 @@ pub struct VehicleBlock {
 struct Workspace {
     shapes: Vec<ContactShape>,
     targets: Vec<f64>,
+    /// Wheel positions at the start of the substep.
     positions: Vec<f64>,
+    /// The bridge load change of the deck-end crossings in a substep.
+    crossing_force: Vec<f64>,
     rhs_bridge: Vec<f64>,
     rhs_vehicle: Vec<f64>,
     predictor_mass: Vec<f64>,
@@ -97,6 +101,9 @@ pub struct Simulation {
     /// An operator for a substep length other than dt (uneven communication steps).
     other_operator: Option<StepOperator>,
     work: Workspace,
+    /// Factor of the bridge mass matrix and inverse vehicle mass matrices, for consistent
+    /// accelerations at t = 0 and at deck-end crossings.
+    masses: crossing::MassInverses,
     state: State,
     initial: State,
     counters: Counters,
@@ -179,12 +186,13 @@ impl Simulation {
             shapes: vec![ContactShape::default(); m],
             targets: vec![0.0; m],
             positions: vec![0.0; m],
+            crossing_force: vec![0.0; n_b],
             rhs_bridge: vec![0.0; n_b],
             rhs_vehicle: vec![0.0; offset],
             predictor_mass: vec![0.0; n_b.max(offset)],
             predictor_damping: vec![0.0; n_b.max(offset)],
         };
-        let initial = State {
+        let mut initial = State {
             time: 0.0,
             steps: 0,
             bridge: Dofs::zeros(n_b),
@@ -212,6 +220,8 @@ impl Simulation {
                 })
                 .collect(),
         };
+        let mut masses = crossing::MassInverses::new(&bridge, &vehicles)?;
+        initial.bridge.a = initial_bridge_acceleration(&mesh, &contacts, &initial, &mut masses);
         Ok(Simulation {
             config,
             mesh,
@@ -222,6 +232,7 @@ impl Simulation {
             operator,
             other_operator: None,
             work,
+            masses,
             state: initial.clone(),
             initial,
             counters,
@@ -396,10 +407,31 @@ impl Simulation {
         tau: f64,
         inputs: &[AccelerationInput],
     ) -> Result<(), PhysicsError> {
-        // The averaged motion to the end of the substep, exactly.
-        for (v, input) in self.state.vehicles.iter_mut().zip(inputs) {
-            v.motion
-                .advance(input.a0 + input.slope * tau, input.slope, sub);
+        for (c, spec) in self.contacts.iter().enumerate() {
+            self.work.positions[c] = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+        }
+        for ((v, block), input) in self
+            .state
+            .vehicles
+            .iter_mut()
+            .zip(&self.vehicles)
+            .zip(inputs)
+        {
+            let a0 = input.a0 + input.slope * tau;
+            // A step change of a0 changes the inertia load −M·1_x·a0 at once; the absolute
+            // accelerations stay continuous, so the relative longitudinal ones jump by −Δa0
+            // (M⁻¹·ΔF = −1_x·Δa0 for any mass matrix). Without this, Newmark would start the
+            // step from accelerations in equilibrium with the old a0: a first-order error.
+            let stopped = v.motion.v <= 0.0 && (a0 < 0.0 || (a0 == 0.0 && input.slope <= 0.0));
+            let a_start = if stopped { 0.0 } else { a0 };
+            let jump = a_start - v.motion.a;
+            if jump != 0.0 {
+                for (a, r) in v.dofs.a.iter_mut().zip(&block.model.longitudinal) {
+                    *a -= r * jump;
+                }
+            }
+            // The averaged motion to the end of the substep, exactly.
+            v.motion.advance(a0, input.slope, sub);
         }
         self.update_contacts();
         let operator = match (use_main, self.other_operator.as_mut()) {
@@ -432,41 +464,28 @@ impl Simulation {
         self.counters.steps += 1;
         Ok(())
     }
+}
 
-    /// Locates every wheel at the end of the substep, updates the crossing offsets and the
-    /// contact targets.
-    fn update_contacts(&mut self) {
-        let deck_length = self.mesh.deck_length();
-        for (c, spec) in self.contacts.iter().enumerate() {
-            let x = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
-            let shape = shape_at(&self.mesh, x, spec.direction);
-            let on_deck = shape.is_some();
-            let contact = &mut self.state.contacts[c];
-            if on_deck != contact.on_deck {
-                if self.config.contact_continuous {
-                    // The road under the wheel jumps from one surface to the other at the deck
-                    // end; the offset takes up the jump so that the spring force is continuous.
-                    let end = if x < 0.5 * deck_length {
-                        0.0
-                    } else {
-                        deck_length
-                    };
-                    let deck = shape_at(&self.mesh, end, spec.direction)
-                        .map(|s| s.apply(&self.state.bridge.d))
-                        .unwrap_or(0.0);
-                    contact.offset += if on_deck { -deck } else { deck };
-                }
-                contact.on_deck = on_deck;
-            }
-            self.work.shapes[c] = shape.unwrap_or_default();
-            self.work.positions[c] = x;
-            self.work.targets[c] = contact.offset
-                + match spec.direction {
-                    Direction::Vertical => self.config.roughness.elevation(x),
-                    Direction::Longitudinal => 0.0,
-                };
+/// The bridge accelerations at t = 0 in equilibrium with the static axle loads of the wheels
+/// that stand on the deck then, `M·a = −Σ P·Nᵀ` (the bridge is at rest, unloaded, and the
+/// vehicle in its static state, so nothing else acts).
+fn initial_bridge_acceleration(
+    mesh: &Mesh,
+    contacts: &[ContactSpec],
+    initial: &State,
+    masses: &mut crossing::MassInverses,
+) -> Vec<f64> {
+    let mut force = vec![0.0; mesh.n_free];
+    for spec in contacts {
+        let x = initial.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+        if let Some(shape) = shape_at(mesh, x, spec.direction) {
+            shape.scatter(-spec.static_force, &mut force);
         }
     }
+    if force.iter().any(|f| *f != 0.0) {
+        masses.bridge.solve_in_place(&mut force);
+    }
+    force
 }
 
 impl SolvePath {

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The whole test suite (what .ci/run runs); stops at the first failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup_venv.sh
+echo "== cargo fmt --check"
+cargo fmt --check
+echo "== cargo clippy --all-targets -- -D warnings"
+cargo clippy --all-targets -- -D warnings
+echo "== cargo test --release"
+cargo test --release
+echo "== build the FMU"
+python3 scripts/build_fmu.py
+echo "== pytest tests/python"
+.venv/bin/python -m pytest tests/python -q
