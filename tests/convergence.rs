@@ -44,15 +44,25 @@ fn second_order_in_dt_on_a_smooth_case() {
             [0, 1, 2, 3].map(|i| (r[i] - reference[i]).abs())
         })
         .collect();
-    for (channel, name) in ["deck w(L/2)", "body v3", "pitch", "body u3"].iter().enumerate() {
+    for (channel, name) in ["deck w(L/2)", "body v3", "pitch", "body u3"]
+        .iter()
+        .enumerate()
+    {
         let e: Vec<f64> = errors.iter().map(|e| e[channel]).collect();
         let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
         eprintln!("{name}: errors {e:?} at dt {dts:?}, observed orders {orders:?}");
         // The midspan deflection reaches a floor of about 1e-9 m (1e-7 of its value) below
         // dt = 2e-4, so only its first halving is asserted.
-        let checked = if channel == 0 { &orders[..1] } else { &orders[..] };
+        let checked = if channel == 0 {
+            &orders[..1]
+        } else {
+            &orders[..]
+        };
         for order in checked {
-            assert!(*order > 1.8, "{name}: observed order {order} (errors {e:?})");
+            assert!(
+                *order > 1.8,
+                "{name}: observed order {order} (errors {e:?})"
+            );
         }
     }
 }
@@ -76,11 +86,17 @@ fn midspan_peak(elements_per_span: usize) -> f64 {
 #[test]
 fn mesh_convergence_of_the_midspan_response() {
     let reference = midspan_peak(48);
-    let errors: Vec<f64> = [6, 12, 24].iter().map(|&n| (midspan_peak(n) - reference).abs() / reference).collect();
+    let errors: Vec<f64> = [6, 12, 24]
+        .iter()
+        .map(|&n| (midspan_peak(n) - reference).abs() / reference)
+        .collect();
     eprintln!("midspan peak relative errors (6, 12, 24 elements per span vs 48): {errors:?}");
     // Measured: 5.6e-4, 1.9e-5 and 8.2e-5 for 6, 12 and 24 elements per span: the 6-element
     // mesh is within 0.1 % of the converged peak; beyond 12 the differences are at the level
     // of the sampling of the peak on the 0.25 ms grid.
     assert!(errors[0] < 1e-3, "6 elements per span: {:e}", errors[0]);
-    assert!(errors[1] < 0.2 * errors[0] && errors[2] < 0.2 * errors[0], "not converging: {errors:?}");
+    assert!(
+        errors[1] < 0.2 * errors[0] && errors[2] < 0.2 * errors[0],
+        "not converging: {errors:?}"
+    );
 }

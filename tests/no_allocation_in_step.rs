@@ -52,7 +52,11 @@ fn steps_do_not_allocate() {
     COUNTING.store(false, Ordering::SeqCst);
     let n = ALLOCATIONS.load(Ordering::SeqCst);
     let v = sim.vehicle(0);
-    assert!(v.motion.d > 120.0, "the front wheel should have left the deck: x = {}", v.motion.d);
+    assert!(
+        v.motion.d > 120.0,
+        "the front wheel should have left the deck: x = {}",
+        v.motion.d
+    );
     assert!(sim.counters().column_solves > 20);
     assert_eq!(n, 0, "{n} allocations in 3500 steps");
 }

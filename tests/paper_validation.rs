@@ -31,9 +31,17 @@ fn fe_scheme_matches_the_semi_theoretical_scheme_on_the_five_cases() {
         let semi = run_semi(case, 20, 2e-5).unwrap();
         for (channel, diff) in relative_differences(case, &fe, &semi) {
             let tol = tolerance(&channel.name, channel.windowed);
-            eprintln!("{} {:<12} {diff:.2e} (tolerance {tol:.2e})", case.name(), channel.name);
+            eprintln!(
+                "{} {:<12} {diff:.2e} (tolerance {tol:.2e})",
+                case.name(),
+                channel.name
+            );
             if diff > tol {
-                failures.push(format!("{} {}: {diff:e} > {tol:e}", case.name(), channel.name));
+                failures.push(format!(
+                    "{} {}: {diff:e} > {tol:e}",
+                    case.name(),
+                    channel.name
+                ));
             }
         }
     }

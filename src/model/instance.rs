@@ -247,7 +247,11 @@ impl Instance {
         if v.variable().spec.causality != Causality::Output {
             return Ok(self.values.real(v));
         }
-        if self.phase == FmiState::InitializationMode {
+        if matches!(
+            self.phase,
+            FmiState::Instantiated | FmiState::InitializationMode
+        ) {
+            // Outputs before initialization: their t = 0 values for the current parameters.
             self.ensure_simulation()?;
         }
         let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation {

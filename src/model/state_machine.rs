@@ -91,8 +91,10 @@ const FATAL: u32 = FmiState::Fatal.bit();
 
 /// States reachable after instantiation, except the failure states.
 const ALIVE: u32 = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED;
-/// States in which variables can be read.
-const READABLE: u32 = INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
+/// States in which variables can be read. FMI 2.0 lists no fmi2Get* in Instantiated, but
+/// masters read start values there to show them (and some read outputs); refusing would move
+/// the instance to Error over a harmless read, so reads are answered there too.
+const READABLE: u32 = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
 /// States in which inputs and parameters can be set.
 const SETTABLE: u32 = INSTANTIATED | INIT | COMPLETE;
 
