@@ -29,7 +29,10 @@ fn midspan_bending_moment_of_a_simply_supported_beam() {
     let p = sim.vehicle(0).r1;
     let exact = 13.0 * p;
     let m = sim.deck(20.0).moment;
-    assert!((m - exact).abs() < 1e-4 * exact, "M(20) = {m}, statics {exact}");
+    assert!(
+        (m - exact).abs() < 1e-4 * exact,
+        "M(20) = {m}, statics {exact}"
+    );
 }
 
 #[test]
@@ -40,8 +43,14 @@ fn pier_base_reactions_carry_the_vehicle_weight() {
     let piers: Vec<_> = (0..sim.pier_count()).map(|k| sim.pier_base(k)).collect();
     let vertical: f64 = piers.iter().map(|b| b.axial).sum();
     let horizontal: f64 = piers.iter().map(|b| b.shear).sum();
-    assert!((vertical - weight).abs() < 1e-4 * weight, "Σ vertical {vertical}, weight {weight}");
-    assert!(horizontal.abs() < 1e-4 * weight, "Σ horizontal {horizontal}");
+    assert!(
+        (vertical - weight).abs() < 1e-4 * weight,
+        "Σ vertical {vertical}, weight {weight}"
+    );
+    assert!(
+        horizontal.abs() < 1e-4 * weight,
+        "Σ horizontal {horizontal}"
+    );
     // The axles at 53 m and 67 m load the middle span: its piers (2 and 3) carry most of it.
     assert!(piers[1].axial > 0.3 * weight && piers[2].axial > 0.3 * weight);
 }

@@ -5,7 +5,7 @@
 //! scheme's own dt convergence.
 //!
 //! ```text
-//! validation_study [--semi-dt 2e-5] [--case ex2-1] [--fe-dts 1e-3,5e-4] [--out-dir out/validation]
+//! validation_study [--semi-dt 2e-5] [--case ex2-1] [--fe-dts 1e-3,5e-4] [--quick] [--out-dir out/validation]
 //! ```
 //! Writes one CSV of sampled channels per run and `summary.csv` (case, run, channel,
 //! difference relative to the channel's peak), and prints the summary.
@@ -49,6 +49,8 @@ fn main() {
         std::process::exit(2);
     }
     let only = arg("--case", "all");
+    // --quick: only the reference and the paper's FE setting (what the figure scripts need).
+    let quick = args.iter().any(|a| a == "--quick");
     let fe_dts: Vec<f64> = arg("--fe-dts", "1e-3,5e-4,2.5e-4,1.25e-4")
         .split(',')
         .filter_map(|d| d.parse().ok())
@@ -68,7 +70,7 @@ fn main() {
         };
         let t0 = std::time::Instant::now();
         let reference = run("semi", run_semi(case, 20, semi_dt));
-        let semi_half = run("semi_half_dt", run_semi(case, 20, semi_dt / 2.0));
+        let semi_half = (!quick).then(|| run("semi_half_dt", run_semi(case, 20, semi_dt / 2.0)));
         let semi_seconds = t0.elapsed().as_secs_f64();
         // The paper's FE setting, then the FE scheme on the semi-theoretical scheme's mesh
         // with dt refined: it must converge to the semi-theoretical solution.
@@ -76,7 +78,7 @@ fn main() {
             "fe_6_1e-3".to_string(),
             run("fe_6_1e-3", run_fe(case, 6, 1e-3)),
         )];
-        for &dt in &fe_dts {
+        for &dt in fe_dts.iter().filter(|_| !quick) {
             let label = format!("fe_20_{dt:e}");
             let series = run(&label, run_fe(case, 20, dt));
             fe.push((label, series));
@@ -86,13 +88,15 @@ fn main() {
             case.name()
         );
         let mut rows: Vec<(String, Vec<(String, f64)>)> = Vec::new();
-        rows.push((
-            "semi dt/2".into(),
-            relative_differences(case, &semi_half, &reference)
-                .into_iter()
-                .map(|(c, d)| (c.name, d))
-                .collect(),
-        ));
+        if let Some(semi_half) = &semi_half {
+            rows.push((
+                "semi dt/2".into(),
+                relative_differences(case, semi_half, &reference)
+                    .into_iter()
+                    .map(|(c, d)| (c.name, d))
+                    .collect(),
+            ));
+        }
         for (label, s) in &fe {
             rows.push((
                 label.to_string(),

@@ -143,6 +143,35 @@ impl Sampler {
     }
 }
 
+/// Steps a model through `case` with step `dt` (a divisor of [`SAMPLE`]), sampling every
+/// [`SAMPLE`]: `step(model, t, dt, a0)` advances it from t, `row(model)` reads its channels.
+fn sampled_run<M>(
+    case: PaperCase,
+    dt: f64,
+    model: &mut M,
+    mut step: impl FnMut(&mut M, f64, f64) -> Result<(), PhysicsError>,
+    row: impl Fn(&M) -> Vec<f64>,
+) -> Result<Series, PhysicsError> {
+    let per_sample = (SAMPLE / dt).round() as usize;
+    let mut series = Series {
+        times: Vec::new(),
+        values: vec![Vec::new(); channels(case).len()],
+    };
+    let mut sampler = Sampler::new(case);
+    let n = (case.end_time() / SAMPLE).round() as usize;
+    push(&mut series, 0.0, row(model));
+    for i in 0..n {
+        for j in 0..per_sample {
+            let t = i as f64 * SAMPLE + j as f64 * dt;
+            step(model, dt, case.acceleration_at(t))?;
+            sampler.add(&row(model));
+        }
+        let values = sampler.finish(row(model));
+        push(&mut series, (i + 1) as f64 * SAMPLE, values);
+    }
+    Ok(series)
+}
+
 /// Runs the FE scheme on `case` with `elements_per_span` and step `dt` (a divisor of
 /// [`SAMPLE`]), sampled every [`SAMPLE`].
 pub fn run_fe(case: PaperCase, elements_per_span: usize, dt: f64) -> Result<Series, PhysicsError> {
@@ -151,28 +180,13 @@ pub fn run_fe(case: PaperCase, elements_per_span: usize, dt: f64) -> Result<Seri
     config.dt = dt;
     let mut sim = Simulation::new(config)?;
     let sensors = case.sensors();
-    let per_sample = (SAMPLE / dt).round() as usize;
-    let mut series = Series {
-        times: Vec::new(),
-        values: vec![Vec::new(); channels(case).len()],
-    };
-    let mut sampler = Sampler::new(case);
-    let n = (case.end_time() / SAMPLE).round() as usize;
-    push(
-        &mut series,
-        0.0,
-        sample(|x| sim.deck(x), &sim.vehicle(0), &sensors),
-    );
-    for i in 0..n {
-        for j in 0..per_sample {
-            let t = i as f64 * SAMPLE + j as f64 * dt;
-            sim.step(dt, &[AccelerationInput::held(case.acceleration_at(t))])?;
-            sampler.add(&sample(|x| sim.deck(x), &sim.vehicle(0), &sensors));
-        }
-        let row = sampler.finish(sample(|x| sim.deck(x), &sim.vehicle(0), &sensors));
-        push(&mut series, (i + 1) as f64 * SAMPLE, row);
-    }
-    Ok(series)
+    sampled_run(
+        case,
+        dt,
+        &mut sim,
+        |sim, dt, a0| sim.step(dt, &[AccelerationInput::held(a0)]),
+        |sim| sample(|x| sim.deck(x), &sim.vehicle(0), &sensors),
+    )
 }
 
 /// Runs the semi-theoretical scheme on `case` with `elements_per_span` and step `dt` (a
@@ -190,28 +204,13 @@ pub fn run_semi(
     config.dt = dt;
     let mut semi = SemiAnalytical::new(config)?;
     let sensors = case.sensors();
-    let per_sample = (SAMPLE / dt).round() as usize;
-    let mut series = Series {
-        times: Vec::new(),
-        values: vec![Vec::new(); channels(case).len()],
-    };
-    let mut sampler = Sampler::new(case);
-    let n = (case.end_time() / SAMPLE).round() as usize;
-    push(
-        &mut series,
-        0.0,
-        sample(|x| semi.deck(x), &semi.vehicle(), &sensors),
-    );
-    for i in 0..n {
-        for j in 0..per_sample {
-            let t = i as f64 * SAMPLE + j as f64 * dt;
-            semi.step(case.acceleration_at(t))?;
-            sampler.add(&sample(|x| semi.deck(x), &semi.vehicle(), &sensors));
-        }
-        let row = sampler.finish(sample(|x| semi.deck(x), &semi.vehicle(), &sensors));
-        push(&mut series, (i + 1) as f64 * SAMPLE, row);
-    }
-    Ok(series)
+    sampled_run(
+        case,
+        dt,
+        &mut semi,
+        |semi, _, a0| semi.step(a0).map(|_| ()),
+        |semi| sample(|x| semi.deck(x), &semi.vehicle(), &sensors),
+    )
 }
 
 /// Centred moving average over `window` seconds (shorter at the ends).

@@ -1,0 +1,186 @@
+#!/usr/bin/env python3
+"""A small co-simulation master: the bridge FMU (dist/VehicleBridge.fmu) coupled to a braking
+controller FMU (pythonfmu, scripts/vbi/brake_controller_fmu.py) with step rejection.
+
+    .venv/bin/python scripts/cosim_master.py [--x-target 100] [--v0 20] [--step 0.01]
+                                             [--no-rollback] [--out docs/figures]
+
+Gauss-Seidel per macro step [t, t + H]: the bridge steps with the controller's a0 (and its
+slope, fmi2SetRealInputDerivatives), then the controller reads vehicle.x, vehicle.v at t + H and
+steps. When the controller's `event` output flips (braking starts) inside the step and its
+indicator has overshot (< -tol), both FMUs are rolled back with fmi2SetFMUstate to the states
+saved at t (fmi2GetFMUstate) and the step is retaken shorter, to the event time estimated by
+regula falsi on the indicator (exact in one retake while cruising: the indicator is linear in t
+at constant speed). Then the master returns to its grid of multiples of H.
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from vbi.fmu import ROOT, Model, Slave  # noqa: E402
+
+CONTROLLER_SRC = ROOT / "scripts" / "vbi" / "brake_controller_fmu.py"
+LAW_SRC = ROOT / "scripts" / "vbi" / "braking_law.py"
+CONTROLLER_FMU = ROOT / "out" / "controller" / "BrakeController.fmu"
+
+
+def build_controller(dest: Path = CONTROLLER_FMU, force: bool = False) -> Path:
+    """Builds the controller FMU with pythonfmu (offline) unless it is up to date."""
+    newest = max(CONTROLLER_SRC.stat().st_mtime, LAW_SRC.stat().st_mtime)
+    if force or not dest.is_file() or dest.stat().st_mtime < newest:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        exe = Path(sys.executable).with_name("pythonfmu")
+        cmd = [str(exe) if exe.exists() else "pythonfmu", "build", "-f", str(CONTROLLER_SRC),
+               str(LAW_SRC), "--handle-state", "-d", str(dest.parent)]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return dest
+
+
+class Controller:
+    """The controller FMU through FMU2Slave, values by name."""
+
+    def __init__(self, fmu: Path, params: dict):
+        self.md = read_model_description(str(fmu), validate=False)
+        self.dir = extract(str(fmu))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName="controller")
+        self.fmu.instantiate()
+        for k, v in params.items():
+            self.fmu.setReal([self.vr[k]], [float(v)])
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+
+    def set_inputs(self, x, v):
+        self.fmu.setReal([self.vr["vehicle_x"], self.vr["vehicle_v"]], [x, v])
+
+    def real(self, name):
+        return self.fmu.getReal([self.vr[name]])[0]
+
+    @property
+    def event(self) -> bool:
+        return bool(self.fmu.getBoolean([self.vr["event"]])[0])
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        import shutil
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def run(model: Model, controller_fmu: Path, v0=20.0, x_target=100.0, a_brake=3.0, a_max=6.0,
+        j_max=5.0, H=0.01, t_max=30.0, rollback=True, steps=None, tol=1e-6,
+        after_stop=1.0):
+    """Returns dict: time, a0, slope, every bridge output, plus `rejected` (the rejected step
+    attempts: (t, h_tried, indicator after)), `steps` (the accepted step sizes) and `time`
+    (the communication points). With `steps` given, takes exactly those step sizes (a replay;
+    use with rollback=False)."""
+    ctrl = Controller(controller_fmu, {"x_target": x_target, "a_brake": a_brake,
+                                       "a_max": a_max, "j_max": j_max, "control_dt": H})
+    rows, cmds, rejected, accepted, taken = [], [], [], [0.0], []
+    try:
+        with Slave(model, "bridge") as br:
+            br.initialize({"vehicle.v0": v0})
+            ix, iv = br.out_names.index("vehicle.x"), br.out_names.index("vehicle.v")
+            y = br.outputs()
+            ctrl.set_inputs(y[ix], y[iv])
+            ctrl.fmu.exitInitializationMode()
+            rows.append(y)
+            t, k, t_stop = 0.0, 1, None
+            schedule = list(steps) if steps is not None else None
+            while t < t_max - 1e-12 and (schedule is None or schedule):
+                h = schedule.pop(0) if schedule is not None else k * H - t
+                a0, slope = ctrl.real("a0"), ctrl.real("a0_slope")
+                ev0, g0 = ctrl.event, ctrl.real("indicator")
+                for attempt in range(30):
+                    if rollback:
+                        sb, sc = br.get_state(), ctrl.fmu.getFMUstate()
+                    br.step(h, a0, slope)
+                    y = br.outputs()
+                    ctrl.set_inputs(y[ix], y[iv])
+                    ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+                    g1 = ctrl.real("indicator")
+                    reject = rollback and not ev0 and ctrl.event and g1 < -tol
+                    if reject:
+                        rejected.append((t, h, g1))
+                        br.set_state(sb)
+                        ctrl.fmu.setFMUstate(sc)
+                        h = h * g0 / (g0 - g1)
+                    if rollback:
+                        br.free_state(sb)
+                        ctrl.fmu.freeFMUstate(sc)
+                    if not reject:
+                        break
+                else:
+                    raise RuntimeError(f"event at t = {t} not located in 30 retakes")
+                taken.append(h)
+                t_new = t + h
+                if abs(t_new - k * H) <= 1e-9 * H:
+                    t_new = k * H
+                    k += 1
+                t = br.t = t_new
+                rows.append(y)
+                cmds.append((a0, slope))
+                accepted.append(t)
+                if y[iv] == 0.0:
+                    t_stop = t if t_stop is None else t_stop
+                    if t - t_stop >= after_stop and schedule is None:
+                        break
+        cmds.append(cmds[-1])
+    finally:
+        ctrl.close()
+    data = np.array(rows)
+    out = {n: data[:, i] for i, n in enumerate(model.outputs)}
+    out["time"] = np.array(accepted)
+    out["a0"] = np.array([c[0] for c in cmds])
+    out["slope"] = np.array([c[1] for c in cmds])
+    out["rejected"] = rejected
+    out["steps"] = taken
+    return out
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--fmu", type=Path, default=ROOT / "dist" / "VehicleBridge.fmu")
+    ap.add_argument("--controller", type=Path, default=CONTROLLER_FMU)
+    ap.add_argument("--x-target", type=float, default=100.0)
+    ap.add_argument("--v0", type=float, default=20.0)
+    ap.add_argument("--step", type=float, default=0.01, help="macro step H (s)")
+    ap.add_argument("--no-rollback", action="store_true")
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "figures")
+    args = ap.parse_args(argv)
+    ctl_fmu = build_controller(args.controller)
+    model = Model(args.fmu)
+    try:
+        res = run(model, ctl_fmu, v0=args.v0, x_target=args.x_target, H=args.step,
+                  rollback=not args.no_rollback)
+    finally:
+        model.close()
+    err = res["vehicle.x"][-1] - args.x_target
+    i_ev = int(np.argmax(res["slope"] < 0)) if np.any(res["slope"] < 0) else None
+    t_ev = res["time"][i_ev] if i_ev is not None else float("nan")
+    print(f"cosim_master: controller FMU {ctl_fmu} (pythonfmu), macro step {args.step:g} s, "
+          f"rollback {'on' if not args.no_rollback else 'off'}")
+    for t, h, g in res["rejected"]:
+        print(f"  rejected step at t = {t:.6f} s, h = {h:.6g} s (indicator after {g:+.3e} m); retaken")
+    print(f"  braking starts at t = {t_ev:.9f} s; stopped at x = {res['vehicle.x'][-1]:.9f} m "
+          f"(error {err * 1e3:+.6f} mm)")
+    from controllers import plot
+    plot(res, f"Co-simulation: bridge FMU + pythonfmu controller FMU, macro step {args.step:g} s "
+              f"(stop error {err * 1e3:+.3f} mm)", args.out / "cosim_master.png",
+         x_target=args.x_target)
+    print(f"cosim_master: wrote {args.out / 'cosim_master.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,112 @@
+"""scripts/simulate.py and its runner (scripts/vbi/scenario.py)."""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+import vbi_cases
+
+sys.path.insert(0, str(ROOT / "scripts"))
+from vbi import scenario as scn_mod  # noqa: E402
+from vbi.fmu import Model  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def model(fmu_path, unzipdir):
+    return Model(fmu_path, unzipdir=unzipdir)
+
+
+def test_paper_scenario_matches_fmpy_simulate_fmu_and_closed_form(model, run_case):
+    """scenarios/ex2_case3.toml stepped by the runner equals fmpy.simulate_fmu on the case's
+    input table (same steps, up to the rear-axle event, where the runner cuts a step off the
+    grid) and switches a0 exactly at t = 2 s and ends at the contract's t_end."""
+    case = vbi_cases.CASES["ex2_case3"]
+    scn = scn_mod.load(ROOT / "scenarios" / "ex2_case3.toml")
+    scn.fmu = model.fmu
+    res = scn_mod.run(scn, model, progress=False)
+    assert res["time"][-1] == pytest.approx(case.t_end, abs=1e-9)
+    ev = dict((round(t, 9), m) for t, m in res.events)
+    assert any(abs(t - case.t_accel_end) < 1e-12 for t in ev)
+    assert any(abs(t - case.t_rear_leaves) < 1e-9 for t in ev)
+    ref = run_case("ex2_case3")
+    t = res["time"]
+    on_grid = np.isclose(t / 1e-3, np.round(t / 1e-3), atol=1e-6, rtol=0)
+    np.testing.assert_allclose(res["vehicle.x"][on_grid], case.x(t[on_grid]), atol=1e-9)
+    on_grid &= t < case.t_rear_leaves
+    tr = ref["time"]
+    common = np.intersect1d(np.round(t[on_grid], 9), np.round(tr, 9))
+    assert len(common) > 4100
+    ia = np.searchsorted(np.round(t, 9), common)
+    ib = np.searchsorted(np.round(tr, 9), common)
+    for name in ("vehicle.x", "vehicle.v", "sensor[1].w", "sensor[2].u", "vehicle.v3",
+                 "vehicle.phi", "contact.R1", "pier[1].V"):
+        a, b = res[name][ia], ref[name][ib]
+        scale = np.max(np.abs(b))
+        assert np.max(np.abs(a - b)) <= 1e-9 * scale, name
+
+
+def test_position_segment_switches_exactly_at_the_position(model):
+    """a0 = -4 until x = 50 m (off the output grid), then 0: the switch happens at the closed-
+    form time and the speed afterwards is sqrt(v0^2 - 2 * 4 * 50)."""
+    v0 = 30.0
+    scn = scn_mod.Scenario(name="pos", parameters={"vehicle.v0": v0},
+                           schedule=scn_mod.SegmentSchedule([scn_mod.Segment(-4.0, until_position=50.0),
+                                                             scn_mod.Segment(0.0)]),
+                           interval=1e-2, stop_time=2.5, rear_off_deck=False, fmu=model.fmu)
+    res = scn_mod.run(scn, model, progress=False)
+    t_sw = (v0 - math.sqrt(v0 * v0 - 400.0)) / 4.0
+    (t_ev, _), = res.events
+    assert t_ev == pytest.approx(t_sw, abs=1e-12)
+    i = int(np.argmin(np.abs(res["time"] - t_sw)))
+    assert res["vehicle.x"][i] == pytest.approx(50.0, abs=1e-9)
+    assert res["vehicle.v"][-1] == pytest.approx(math.sqrt(v0 * v0 - 400.0), abs=1e-9)
+    assert np.all(res["a0"][res["time"] > t_sw + 1e-9] == 0.0)
+
+
+def test_drive_cycles(model, tmp_path):
+    """a0(t) table: v(t) = v0 + integral of the polyline (ramped exactly); speed table: the P
+    controller follows it within 0.1 m/s after the transients."""
+    (tmp_path / "a0.csv").write_text("time,a0\n0,0\n1,-4\n2,-4\n3,0\n")
+    (tmp_path / "a0.toml").write_text(
+        'name = "a0cycle"\n[parameters]\n"vehicle.v0" = 30.0\n'
+        '[drive_cycle]\nfile = "a0.csv"\nkind = "a0"\n[output]\ninterval = 0.01\n'
+        '[stop]\ntime = 3.5\n')
+    res = scn_mod.run(scn_mod.load(tmp_path / "a0.toml"), model, progress=False)
+    t = res["time"]
+    dv = np.interp(t, [0, 1, 2, 3, 3.5], [0, -2, -6, -8, -8])  # integral of the polyline
+    dv = np.where(t <= 1, -2 * t * t, dv)
+    dv = np.where((t > 2) & (t <= 3), -6 - 4 * (t - 2) + 2 * (t - 2) ** 2, dv)
+    np.testing.assert_allclose(res["vehicle.v"], 30.0 + dv, atol=1e-9)
+
+    (tmp_path / "v.csv").write_text("time,v\n0,30\n1,30\n4,20\n6,20\n")
+    (tmp_path / "v.toml").write_text(
+        'name = "vcycle"\n[parameters]\n"vehicle.v0" = 30.0\n'
+        '[drive_cycle]\nfile = "v.csv"\nkind = "speed"\nkp = 2.0\na_min = -6.0\na_max = 3.0\n'
+        'controller_dt = 0.01\n[output]\ninterval = 0.01\n[stop]\ntime = 6.0\n')
+    res = scn_mod.run(scn_mod.load(tmp_path / "v.toml"), model, progress=False)
+    t = res["time"]
+    err = res["vehicle.v"] - np.interp(t, [0, 1, 4, 6], [30, 30, 20, 20])
+    # a P controller on a ramp lags by slope / kp = (10/3) / 2 m/s; it settles after the ramp
+    assert np.max(np.abs(err[(t > 5.5)])) < 0.1
+    assert np.max(np.abs(err)) < 2.0
+    assert res["a0"].min() >= -6.0 and res["a0"].max() <= 3.0
+
+
+def test_cli_writes_csv_and_plots(fmu_path, tmp_path):
+    (tmp_path / "s.toml").write_text(
+        'name = "cli"\n[parameters]\n"vehicle.v0" = 25.0\n[[segment]]\na0 = -3.0\n'
+        'until_time = 0.5\n[[segment]]\na0 = 0.0\n[output]\ninterval = 0.005\n[stop]\ntime = 1.0\n')
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "simulate.py"),
+                          str(tmp_path / "s.toml"), "--out", str(tmp_path / "o"), "--fmu",
+                          str(fmu_path), "--quiet"], capture_output=True, text=True, check=True)
+    assert "event t = 0.500000 s" in out.stdout
+    data = np.genfromtxt(tmp_path / "o" / "cli.csv", delimiter=",", names=True, deletechars="")
+    assert len(data) == 201 and data["time"][-1] == pytest.approx(1.0)
+    assert data["vehicle.v"][-1] == pytest.approx(25.0 - 1.5, abs=1e-12)
+    for p in ("cli_deck.png", "cli_vehicle.png"):
+        assert (tmp_path / "o" / p).stat().st_size > 10_000
