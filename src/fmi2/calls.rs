@@ -85,6 +85,7 @@ pub unsafe fn instantiate(
                 instance,
                 logger,
                 strings: Vec::new(),
+                fmu_states: Vec::new(),
             });
             comp.flush();
             Box::into_raw(comp).cast()
@@ -115,7 +116,12 @@ pub unsafe fn free_instance(c: fmi2Component) {
     if status == fmi2Status::fmi2OK {
         // SAFETY: c is non-null (the guard returned OK) and came from Box::into_raw in
         // `instantiate`; the importer does not use it after this call.
-        drop(unsafe { Box::from_raw(c.cast::<Component>()) });
+        let comp = unsafe { Box::from_raw(c.cast::<Component>()) };
+        for address in &comp.fmu_states {
+            // SAFETY: the registry holds the boxes this instance created and the importer has
+            // not freed (fmi2FreeFMUstate removes them); each is dropped once, here.
+            drop(unsafe { Box::from_raw(*address as *mut StateBox) });
+        }
     }
 }
 
@@ -351,10 +357,12 @@ unsafe fn state_box<'a>(state: fmi2FMUstate, f: Function) -> Result<&'a mut Stat
     Ok(b)
 }
 
-/// Stores `snapshot` in `*out`: into the existing box if `*out` is not NULL, else a new one.
+/// Stores a snapshot in `*out`: into the existing box if `*out` is not NULL (`fill` reuses
+/// its buffers), else into a new box registered with the instance.
 unsafe fn store_state(
     out: *mut fmi2FMUstate,
-    snapshot: Snapshot,
+    registry: &mut Vec<usize>,
+    fill: impl FnOnce(Option<&mut Snapshot>) -> Result<Option<Snapshot>, ModelError>,
     f: Function,
 ) -> Result<(), ModelError> {
     if out.is_null() {
@@ -363,15 +371,20 @@ unsafe fn store_state(
     // SAFETY: out is non-null and points to an fmi2FMUstate (contract).
     let current = unsafe { *out };
     if current.is_null() {
-        let b = Box::new(StateBox {
+        let snapshot = fill(None)?.ok_or_else(|| arg(f, "no snapshot to store"))?;
+        let b = Box::into_raw(Box::new(StateBox {
             tag: STATE_TAG,
             snapshot,
-        });
+        }));
+        registry.push(b as usize);
         // SAFETY: as above.
-        unsafe { *out = Box::into_raw(b).cast() };
+        unsafe { *out = b.cast() };
     } else {
         // SAFETY: current is an FMU state of this FMU (checked by its tag).
-        unsafe { state_box(current, f)? }.snapshot = snapshot;
+        let b = unsafe { state_box(current, f)? };
+        if let Some(snapshot) = fill(Some(&mut b.snapshot))? {
+            b.snapshot = snapshot;
+        }
     }
     Ok(())
 }
@@ -382,7 +395,19 @@ pub unsafe fn get_fmu_state(c: fmi2Component, out: *mut fmi2FMUstate) -> fmi2Sta
     // SAFETY: forwarded contract.
     unsafe {
         guard::call(c, f, String::new, |comp| {
-            store_state(out, comp.instance.snapshot(), f)
+            let instance = &comp.instance;
+            store_state(
+                out,
+                &mut comp.fmu_states,
+                |existing| match existing {
+                    Some(snap) => {
+                        instance.snapshot_into(snap);
+                        Ok(None)
+                    }
+                    None => Ok(Some(instance.snapshot())),
+                },
+                f,
+            )
         })
     }
 }
@@ -404,11 +429,16 @@ pub unsafe fn free_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2
     let f = Function::FreeFmuState;
     // SAFETY: forwarded contract.
     unsafe {
-        guard::call(c, f, String::new, |_| {
+        guard::call(c, f, String::new, |comp| {
             if state.is_null() || (*state).is_null() {
                 return Ok(());
             }
             let b = state_box(*state, f)?;
+            let address = b as *mut StateBox as usize;
+            let Some(k) = comp.fmu_states.iter().position(|a| *a == address) else {
+                return Err(arg(f, "FMUstate belongs to another instance"));
+            };
+            comp.fmu_states.swap_remove(k);
             b.tag = 0;
             drop(Box::from_raw(b as *mut StateBox));
             *state = std::ptr::null_mut();
@@ -480,10 +510,10 @@ pub unsafe fn deserialize(
             c,
             f,
             || format!("size={size}"),
-            |_| {
+            |comp| {
                 let data = slice(bytes.cast::<u8>(), size, f, "serializedState")?;
                 let snap = Snapshot::deserialize(data, &guid())?;
-                store_state(out, snap, f)
+                store_state(out, &mut comp.fmu_states, |_| Ok(Some(snap)), f)
             },
         )
     }

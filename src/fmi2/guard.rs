@@ -21,6 +21,9 @@ pub struct Component {
     pub logger: Logger,
     /// Strings returned by the last `fmi2GetString` (kept alive until the next one).
     pub strings: Vec<CString>,
+    /// Addresses of the FMU states this instance handed out and the importer has not freed:
+    /// fmi2FreeInstance frees the leftovers.
+    pub fmu_states: Vec<usize>,
 }
 
 impl Component {

@@ -236,8 +236,17 @@ impl<'a> Reader<'a> {
 
     fn snapshot(&mut self) -> Result<Snapshot, ModelError> {
         let code = self.u8()?;
+        // A snapshot can only be taken in a state the master can continue from: a forged one
+        // claiming startAndEnd, stepInProgress or fatal would leave an instance that cannot
+        // even be freed (regression_forged_state_phase).
         let phase = FmiState::from_code(code)
-            .ok_or_else(|| corrupt(format!("unknown FMI state code {code}")))?;
+            .filter(|p| {
+                !matches!(
+                    p,
+                    FmiState::StartAndEnd | FmiState::StepInProgress | FmiState::Fatal
+                )
+            })
+            .ok_or_else(|| corrupt(format!("unknown or impossible FMI state code {code}")))?;
         let (time, start_time, last_successful_time, a0_slope) =
             (self.f64()?, self.f64()?, self.f64()?, self.f64()?);
         let has_stop = self.u8()? != 0;

@@ -469,6 +469,22 @@ impl Instance {
         }
     }
 
+    /// `fmi2GetFMUstate` into an existing snapshot: the same as [`Instance::snapshot`], reusing
+    /// the snapshot's buffers.
+    pub fn snapshot_into(&self, out: &mut Snapshot) {
+        out.phase = self.phase;
+        out.values.clone_from(&self.values);
+        out.time = self.time;
+        out.start_time = self.start_time;
+        out.stop_time = self.stop_time;
+        out.last_successful_time = self.last_successful_time;
+        out.a0_slope = self.a0_slope;
+        match (out.physics.as_mut(), self.sim.as_ref()) {
+            (Some(state), Some(sim)) => state.clone_from(sim.state()),
+            (_, sim) => out.physics = sim.map(|s| s.state().clone()),
+        }
+    }
+
     /// `fmi2SetFMUstate`: continues from a snapshot, rebuilding the simulation first when the
     /// snapshot's parameters differ from those the current one was built from.
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), ModelError> {

@@ -57,6 +57,16 @@ pub enum PhysicsError {
     },
 }
 
+/// A number for a message: plain when it reads well, in exponent form when very large or
+/// small (so that 1e300 is not printed with 301 digits).
+pub fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 impl fmt::Display for PhysicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -67,7 +77,8 @@ impl fmt::Display for PhysicsError {
             } => {
                 write!(
                     f,
-                    "parameter {name} = {value} is out of range (allowed: {allowed})"
+                    "parameter {name} = {} is out of range (allowed: {allowed})",
+                    number(*value)
                 )
             }
             Self::NotPositiveDefinite { matrix } => {

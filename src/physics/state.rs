@@ -5,7 +5,7 @@ use super::error::PhysicsError;
 use super::kinematics::AveragedMotion;
 
 /// Displacements, velocities and accelerations of a set of DOFs.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, PartialEq, Default)]
 pub struct Dofs {
     /// Displacements.
     pub d: Vec<f64>,
@@ -49,7 +49,7 @@ pub struct ContactState {
 }
 
 /// The state of one vehicle.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, PartialEq, Default)]
 pub struct VehicleState {
     /// The averaged motion (front-axle position, speed, effective acceleration).
     pub motion: AveragedMotion,
@@ -58,7 +58,7 @@ pub struct VehicleState {
 }
 
 /// The whole time-stepping state of a simulation.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, PartialEq, Default)]
 pub struct State {
     /// Simulation time (s).
     pub time: f64,
@@ -70,6 +70,56 @@ pub struct State {
     pub vehicles: Vec<VehicleState>,
     /// The contacts: per vehicle, per wheel, vertical then longitudinal.
     pub contacts: Vec<ContactState>,
+}
+
+// Clone by hand so that `clone_from` reuses the vectors' buffers field by field (the derived
+// one would allocate a fresh copy): restoring a snapshot into a running simulation, or taking
+// one into an existing FMU state, then allocates nothing.
+impl Clone for Dofs {
+    fn clone(&self) -> Self {
+        Dofs {
+            d: self.d.clone(),
+            v: self.v.clone(),
+            a: self.a.clone(),
+        }
+    }
+    fn clone_from(&mut self, source: &Self) {
+        self.d.clone_from(&source.d);
+        self.v.clone_from(&source.v);
+        self.a.clone_from(&source.a);
+    }
+}
+
+impl Clone for VehicleState {
+    fn clone(&self) -> Self {
+        VehicleState {
+            motion: self.motion,
+            dofs: self.dofs.clone(),
+        }
+    }
+    fn clone_from(&mut self, source: &Self) {
+        self.motion = source.motion;
+        self.dofs.clone_from(&source.dofs);
+    }
+}
+
+impl Clone for State {
+    fn clone(&self) -> Self {
+        State {
+            time: self.time,
+            steps: self.steps,
+            bridge: self.bridge.clone(),
+            vehicles: self.vehicles.clone(),
+            contacts: self.contacts.clone(),
+        }
+    }
+    fn clone_from(&mut self, source: &Self) {
+        self.time = source.time;
+        self.steps = source.steps;
+        self.bridge.clone_from(&source.bridge);
+        self.vehicles.clone_from(&source.vehicles);
+        self.contacts.clone_from(&source.contacts);
+    }
 }
 
 const PAYLOAD_TAG: u32 = 0x5642_4931; // "VBI1"

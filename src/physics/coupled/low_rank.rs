@@ -29,10 +29,18 @@ use crate::physics::sparse::Cholesky;
 
 /// The cached columns of `A_b⁻¹`, one per bridge DOF under a wheel, least recently used
 /// evicted first. Preallocated: filling a slot never allocates.
+///
+/// With the mass term `M/(β dt²)` dominating the effective matrix, its inverse decays
+/// exponentially away from the loaded DOF (about 80 entries of a column of the 300-span
+/// viaduct exceed 1e-16 of its peak). Each column keeps the list of its entries above
+/// [`DROP_BELOW`] of its peak (the rest are set to zero, below rounding of every sum they
+/// enter), so the correction costs O(support) per wheel instead of O(DOFs).
 #[derive(Debug)]
 pub struct ColumnCache {
     n: usize,
     columns: Vec<f64>,
+    support: Vec<u32>,
+    support_len: Vec<usize>,
     slot_dof: Vec<usize>,
     slot_stamp: Vec<u64>,
     dof_slot: Vec<u32>,
@@ -41,12 +49,17 @@ pub struct ColumnCache {
 
 const NO_SLOT: u32 = u32::MAX;
 
+/// Entries of a cached column below this fraction of its largest magnitude are dropped.
+pub const DROP_BELOW: f64 = 1e-18;
+
 impl ColumnCache {
     /// A cache of `capacity` columns of length `n`.
     pub fn new(n: usize, capacity: usize) -> ColumnCache {
         ColumnCache {
             n,
             columns: vec![0.0; n * capacity],
+            support: vec![0; n * capacity],
+            support_len: vec![0; capacity],
             slot_dof: vec![usize::MAX; capacity],
             slot_stamp: vec![0; capacity],
             dof_slot: vec![NO_SLOT; n],
@@ -77,6 +90,18 @@ impl ColumnCache {
         column.iter_mut().for_each(|c| *c = 0.0);
         column[dof] = 1.0;
         factor.solve_in_place(column);
+        let peak = column.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+        let support = &mut self.support[victim * self.n..(victim + 1) * self.n];
+        let mut len = 0;
+        for (i, c) in column.iter_mut().enumerate() {
+            if c.abs() > DROP_BELOW * peak {
+                support[len] = i as u32;
+                len += 1;
+            } else {
+                *c = 0.0;
+            }
+        }
+        self.support_len[victim] = len;
         self.slot_dof[victim] = dof;
         self.slot_stamp[victim] = self.stamp;
         self.dof_slot[dof] = victim as u32;
@@ -88,6 +113,13 @@ impl ColumnCache {
     pub fn column(&self, dof: usize) -> &[f64] {
         let s = self.dof_slot[dof] as usize;
         &self.columns[s * self.n..(s + 1) * self.n]
+    }
+
+    /// The indices of the entries kept in the cached column of `dof`.
+    #[inline]
+    pub fn support(&self, dof: usize) -> &[u32] {
+        let s = self.dof_slot[dof] as usize;
+        &self.support[s * self.n..s * self.n + self.support_len[s]]
     }
 
     /// Drops every cached column (after the factor changed).
@@ -151,10 +183,12 @@ pub fn contact_coupling(
 
 /// Solves the contact system for the road displacements y and contact forces h, and applies
 /// the correction `x_b ← x₀ − A_b⁻¹ U h` in place. `x_b` holds x₀ on entry; `work.b` holds b.
-/// Returns false if the small system is singular.
+/// `blocks[c]` is the range of the contacts of c's vehicle: H couples only those. Returns
+/// false if the small system is singular.
 pub fn correct_bridge(
     shapes: &[ContactShape],
     coupling: &[f64],
+    blocks: &[(usize, usize)],
     cache: &ColumnCache,
     x_b: &mut [f64],
     work: &mut ContactWork,
@@ -172,26 +206,27 @@ pub fn correct_bridge(
             work.flexibility[c * m + d] = f;
         }
     }
-    // (I + F H) y = y₀ + F b.
+    // (I + F H) y = y₀ + F b, with H block-diagonal per vehicle.
     for c in 0..m {
-        let mut rhs = work.y[c];
+        let row = &work.flexibility[c * m..(c + 1) * m];
+        work.h[c] = work.y[c] + row.iter().zip(&work.b).map(|(f, b)| f * b).sum::<f64>();
         for d in 0..m {
-            rhs += work.flexibility[c * m + d] * work.b[d];
-            let mut fh = 0.0;
-            for e in 0..m {
-                fh += work.flexibility[c * m + e] * coupling[e * m + d];
-            }
+            let (start, end) = blocks[d];
+            let fh: f64 = (start..end).map(|e| row[e] * coupling[e * m + d]).sum();
             work.system[c * m + d] = if c == d { 1.0 } else { 0.0 } + fh;
         }
-        work.h[c] = rhs;
     }
     if !lu_solve_in_place(&mut work.system, m, &mut work.h) {
         return false;
     }
     work.y.copy_from_slice(&work.h);
-    // h = H y − b, then x_b −= Σ h_c A_b⁻¹ u_c.
+    // h = H y − b, then x_b −= Σ h_c A_b⁻¹ u_c over each column's support.
     for c in 0..m {
-        work.h[c] = (0..m).map(|d| coupling[c * m + d] * work.y[d]).sum::<f64>() - work.b[c];
+        let (start, end) = blocks[c];
+        work.h[c] = (start..end)
+            .map(|d| coupling[c * m + d] * work.y[d])
+            .sum::<f64>()
+            - work.b[c];
     }
     for (c, shape) in shapes.iter().enumerate() {
         for (dof, w) in shape.entries() {
@@ -199,8 +234,9 @@ pub fn correct_bridge(
             if s == 0.0 {
                 continue;
             }
-            for (x, col) in x_b.iter_mut().zip(cache.column(dof)) {
-                *x -= s * col;
+            let column = cache.column(dof);
+            for &k in cache.support(dof) {
+                x_b[k as usize] -= s * column[k as usize];
             }
         }
     }

@@ -450,16 +450,6 @@ impl Simulation {
                 &mut self.counters,
             )
             .map_err(|_| PhysicsError::NonFinite { time })?;
-        if !self
-            .state
-            .bridge
-            .d
-            .iter()
-            .chain(&self.state.bridge.a)
-            .all(|x| x.is_finite())
-        {
-            return Err(PhysicsError::NonFinite { time });
-        }
         self.state.steps += 1;
         self.counters.steps += 1;
         Ok(())

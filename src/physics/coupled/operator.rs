@@ -36,6 +36,8 @@ struct LowRankData {
     cache: ColumnCache,
     vehicle_inverse: Vec<DMatrix<f64>>,
     coupling: Vec<f64>,
+    /// Per contact, the range of the contacts of its vehicle.
+    blocks: Vec<(usize, usize)>,
     work: ContactWork,
 }
 
@@ -94,6 +96,17 @@ impl StepOperator {
                     cache: ColumnCache::new(n_b, (12 * wheels).min(n_b).max(1)),
                     vehicle_inverse,
                     coupling,
+                    blocks: contacts
+                        .iter()
+                        .map(|c| {
+                            let start = contacts
+                                .iter()
+                                .position(|d| d.vehicle == c.vehicle)
+                                .unwrap_or(0);
+                            let len = contacts.iter().filter(|d| d.vehicle == c.vehicle).count();
+                            (start, start + len)
+                        })
+                        .collect(),
                     work: ContactWork::new(contacts.len()),
                 }))
             }
@@ -142,6 +155,7 @@ impl StepOperator {
                     cache,
                     vehicle_inverse,
                     coupling,
+                    blocks,
                     work: cw,
                 } = &mut **data;
                 cache.next_step();
@@ -162,7 +176,14 @@ impl StepOperator {
                 for (c, spec) in contacts.iter().enumerate() {
                     cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
                 }
-                if !correct_bridge(&work.shapes, coupling, cache, &mut work.rhs_bridge, cw) {
+                if !correct_bridge(
+                    &work.shapes,
+                    coupling,
+                    blocks,
+                    cache,
+                    &mut work.rhs_bridge,
+                    cw,
+                ) {
                     return Err(SingularStep);
                 }
                 // x_v = z + A_v⁻¹ E K y.
@@ -189,10 +210,10 @@ impl StepOperator {
             }
         }
         // Newmark update of velocities and accelerations.
-        newmark_update(&co, &mut state.bridge, &work.rhs_bridge);
+        let mut sum = newmark_update(&co, &mut state.bridge, &work.rhs_bridge);
         for (v, vs) in vehicles.iter().zip(state.vehicles.iter_mut()) {
             let n = v.model.n_dofs();
-            newmark_update(&co, &mut vs.dofs, &work.rhs_vehicle[v.offset..v.offset + n]);
+            sum += newmark_update(&co, &mut vs.dofs, &work.rhs_vehicle[v.offset..v.offset + n]);
         }
         // Contact forces from the new displacements.
         for (c, spec) in contacts.iter().enumerate() {
@@ -203,6 +224,9 @@ impl StepOperator {
                 Direction::Vertical => spec.static_force - spec.k * elongation,
                 Direction::Longitudinal => spec.k * elongation,
             };
+        }
+        if !sum.is_finite() {
+            return Err(SingularStep);
         }
         Ok(())
     }
@@ -245,15 +269,23 @@ fn vehicle_rhs(
     for (v, vs) in vehicles.iter().zip(&state.vehicles) {
         let n = v.model.n_dofs();
         let a0 = vs.motion.a;
-        for i in 0..n {
-            let mut f = 0.0;
-            for j in 0..n {
-                let (d, vel, acc) = (vs.dofs.d[j], vs.dofs.v[j], vs.dofs.a[j]);
-                f += v.model.mass[(i, j)]
-                    * (co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0)
-                    + v.model.damping[(i, j)] * co.damping_predictor(d, vel, acc);
+        let (pm, pc) = (
+            &mut work.predictor_mass[..n],
+            &mut work.predictor_damping[..n],
+        );
+        for j in 0..n {
+            let (d, vel, acc) = (vs.dofs.d[j], vs.dofs.v[j], vs.dofs.a[j]);
+            pm[j] = co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0;
+            pc[j] = co.damping_predictor(d, vel, acc);
+        }
+        // Column-major walk over the (small, dense) vehicle matrices.
+        let out = &mut work.rhs_vehicle[v.offset..v.offset + n];
+        out.iter_mut().for_each(|f| *f = 0.0);
+        for j in 0..n {
+            let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
+            for i in 0..n {
+                out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
             }
-            work.rhs_vehicle[v.offset + i] = f;
         }
     }
 }
@@ -265,12 +297,17 @@ fn dense_mul(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
-fn newmark_update(co: &NewmarkCoefficients, dofs: &mut Dofs, d_new: &[f64]) {
+/// Updates displacements, velocities and accelerations; returns the sum of the new
+/// accelerations, which is finite exactly when they all are (NaN and ±Inf propagate).
+fn newmark_update(co: &NewmarkCoefficients, dofs: &mut Dofs, d_new: &[f64]) -> f64 {
     let Dofs { d, v, a } = dofs;
+    let mut sum = 0.0;
     for (((d, v), a), &d1) in d.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(d_new) {
         let (v1, a1) = co.update(*d, *v, *a, d1);
         (*d, *v, *a) = (d1, v1, a1);
+        sum += a1;
     }
+    sum
 }
 
 /// Assembles the whole coupled effective matrix (bridge, contacts, vehicles), factorizes it

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Leak check of the real shared library: N cycles of instantiate / setup / enter / exit /
+# 10 doSteps / getReal / get+serialize+deserialize+set FMU state / free, run under
+# valgrind --leak-check=full (exit status 1 on any leak or memory error).
+# Then memory per instance for nSpans = 3, 30, 300 (elementsPerSpan = 20), without valgrind.
+# Usage: bash scripts/leak_check.sh [N]   (default 1000: 26.5 s under valgrind here; 10,000 ~ 4.5 min)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+N="${1:-1000}"
+cargo build --release --lib
+LIB="$PWD/${CARGO_TARGET_DIR:-target}/release/libvehicle_bridge.so"
+[[ "${CARGO_TARGET_DIR:-}" = /* ]] && LIB="$CARGO_TARGET_DIR/release/libvehicle_bridge.so"
+GUID=$(grep -o 'guid="[^"]*"' modelDescription/modelDescription.xml | head -1 | cut -d'"' -f2)
+BIN=$(mktemp -d)/leak_check
+gcc -O2 -Wall -Werror -o "$BIN" scripts/leak_check.c -ldl
+echo "== valgrind, $N cycles"
+time valgrind --leak-check=full --show-leak-kinds=all --errors-for-leak-kinds=all \
+    --error-exitcode=1 "$BIN" "$LIB" "$GUID" "$N"
+echo "== memory per instance (RSS growth with 20 live instances, one 10 ms step each)"
+for spans in 3 30 300; do
+    "$BIN" "$LIB" "$GUID" 0 "$spans" 20 20
+done

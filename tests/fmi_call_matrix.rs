@@ -1,0 +1,508 @@
+//! The FMI 2.0 Co-Simulation calling-sequence matrix: every exported function that takes an
+//! instance, called with valid arguments in every state of the standard's state machine that
+//! this FMU can reach, against the status the standard prescribes.
+//!
+//! Reference: FMI 2.0.4, section 4.2.4 "State Machine of Calling Sequence from Master to
+//! Slave" (the table of allowed calls per state), cross-checked with the `MASK_fmi2*` macros
+//! of modelica/Reference-FMUs `src/fmi2Functions.c`. The expected table below is written
+//! from the standard, NOT from the crate's own `state_machine.rs` masks; the FMU's documented
+//! deviations (towards leniency) are listed separately in `DEVIATIONS`, each with its reason.
+//!
+//! States reached: instantiated, initializationMode, stepComplete, terminated, error.
+//! Not reachable here: stepInProgress (canRunAsynchronuously = false), stepFailed and
+//! stepCanceled (fmi2DoStep never returns fmi2Discard, fmi2CancelStep never succeeds), and
+//! fatal (only an internal panic leads there; no input found that panics).
+//!
+//! For each case: a fresh instance is driven into the state, the function is called, the
+//! status is compared with the table (a disallowed call must give fmi2Error and log
+//! "<function> is not allowed in state <state>"), the state after the call is compared with
+//! the standard's transition, and the instance is freed (fmi2FreeFMUstate of its FMU states,
+//! then fmi2FreeInstance).
+#![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
+mod fmi_support;
+
+use std::ffi::c_char;
+
+use fmi_support::*;
+use vehicle_bridge::fmi2::exports::*;
+use vehicle_bridge::fmi2::guard::Component;
+use vehicle_bridge::fmi2::types::*;
+use vehicle_bridge::model::state_machine::FmiState;
+
+/// The reachable states, in the column order of the tables below.
+const STATES: [FmiState; 5] = [
+    FmiState::Instantiated,
+    FmiState::InitializationMode,
+    FmiState::StepComplete,
+    FmiState::Terminated,
+    FmiState::Error,
+];
+
+/// FMI 2.0 section 4.2.4, Co-Simulation: "x" = the function may be called in that state.
+/// Columns: instantiated, initializationMode, stepComplete, terminated, error.
+const STANDARD: &[(&str, &str)] = &[
+    ("fmi2SetDebugLogging", "xxxxx"),
+    ("fmi2FreeInstance", "xxxxx"),
+    ("fmi2SetupExperiment", "x----"),
+    ("fmi2EnterInitializationMode", "x----"),
+    ("fmi2ExitInitializationMode", "-x---"),
+    ("fmi2Terminate", "--x--"),
+    ("fmi2Reset", "xxxxx"),
+    ("fmi2GetReal", "-xxxx"),
+    ("fmi2GetInteger", "-xxxx"),
+    ("fmi2GetBoolean", "-xxxx"),
+    ("fmi2GetString", "-xxxx"),
+    ("fmi2SetReal", "xxx--"),
+    ("fmi2SetInteger", "xxx--"),
+    ("fmi2SetBoolean", "xxx--"),
+    ("fmi2SetString", "xxx--"),
+    ("fmi2GetFMUstate", "xxxxx"),
+    ("fmi2SetFMUstate", "xxxxx"),
+    ("fmi2FreeFMUstate", "xxxxx"),
+    ("fmi2SerializedFMUstateSize", "xxxxx"),
+    ("fmi2SerializeFMUstate", "xxxxx"),
+    ("fmi2DeSerializeFMUstate", "xxxxx"),
+    ("fmi2GetDirectionalDerivative", "-xxxx"),
+    ("fmi2SetRealInputDerivatives", "xxx--"),
+    ("fmi2GetRealOutputDerivatives", "--xxx"),
+    ("fmi2DoStep", "--x--"),
+    ("fmi2CancelStep", "-----"),
+    ("fmi2GetStatus", "--xx-"),
+    ("fmi2GetRealStatus", "--xx-"),
+    ("fmi2GetIntegerStatus", "--xx-"),
+    ("fmi2GetBooleanStatus", "--xx-"),
+    ("fmi2GetStringStatus", "--xx-"),
+];
+
+/// The FMU's documented deviations from `STANDARD` (all: allowed where the standard is
+/// silent or forbids), see the comments on `READABLE` and the module doc of
+/// `src/model/state_machine.rs`.
+const DEVIATIONS: &[(&str, FmiState, &str)] = &[
+    // READABLE includes Instantiated: masters read start values (and outputs) there.
+    (
+        "fmi2GetReal",
+        FmiState::Instantiated,
+        "reads in instantiated",
+    ),
+    (
+        "fmi2GetInteger",
+        FmiState::Instantiated,
+        "reads in instantiated",
+    ),
+    (
+        "fmi2GetBoolean",
+        FmiState::Instantiated,
+        "reads in instantiated",
+    ),
+    (
+        "fmi2GetString",
+        FmiState::Instantiated,
+        "reads in instantiated",
+    ),
+    // Same READABLE mask; the call still fails, as "not supported".
+    (
+        "fmi2GetDirectionalDerivative",
+        FmiState::Instantiated,
+        "READABLE mask",
+    ),
+    // Status getters also in Error, to inspect a failed run.
+    ("fmi2GetStatus", FmiState::Error, "status in error"),
+    ("fmi2GetRealStatus", FmiState::Error, "status in error"),
+    ("fmi2GetIntegerStatus", FmiState::Error, "status in error"),
+    ("fmi2GetBooleanStatus", FmiState::Error, "status in error"),
+    ("fmi2GetStringStatus", FmiState::Error, "status in error"),
+];
+
+fn column(s: FmiState) -> usize {
+    STATES.iter().position(|x| *x == s).unwrap()
+}
+
+fn standard_allows(f: &str, s: FmiState) -> bool {
+    let row = STANDARD
+        .iter()
+        .find(|(n, _)| *n == f)
+        .unwrap_or_else(|| panic!("{f} not in the table"))
+        .1;
+    row.as_bytes()[column(s)] == b'x'
+}
+
+fn fmu_allows(f: &str, s: FmiState) -> bool {
+    standard_allows(f, s) || DEVIATIONS.iter().any(|(n, st, _)| *n == f && *st == s)
+}
+
+/// The instance's FMI state, read through the component (the test links the rlib).
+fn phase(f: &Fmu) -> FmiState {
+    // SAFETY: f.c is a live component created by fmi2Instantiate.
+    unsafe { (*f.c.cast::<Component>()).instance.phase() }
+}
+
+/// Per-case resources: an FMU state taken right after instantiation and its bytes.
+struct Ctx {
+    state: fmi2FMUstate,
+    extra: fmi2FMUstate,
+    bytes: Vec<u8>,
+}
+
+fn drive(f: &Fmu, to: FmiState) {
+    if to == FmiState::Instantiated {
+        return;
+    }
+    f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+    f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+    if to == FmiState::InitializationMode {
+        return;
+    }
+    f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
+    f.ok(f.step(0.0, 0.01));
+    match to {
+        FmiState::StepComplete => {}
+        FmiState::Terminated => f.ok(unsafe { fmi2Terminate(f.c) }),
+        FmiState::Error => {
+            // A wrong communication point: a master error that moves the slave to Error.
+            assert_eq!(f.step(5.0, 0.01), fmi2Status::fmi2Error);
+        }
+        _ => unreachable!(),
+    }
+    assert_eq!(phase(f), to);
+}
+
+/// What a call does in a state where it is allowed.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Allowed {
+    /// fmi2OK, then the instance is in this state (None: unchanged).
+    Ok(Option<FmiState>),
+    /// fmi2Error for a reason other than the state machine (message contains the text).
+    Fails(&'static str),
+}
+
+/// Calls `name` on `f` with valid arguments; returns the status.
+fn call(name: &str, f: &mut Fmu, ctx: &mut Ctx) -> fmi2Status {
+    let c = f.c;
+    let x = vr("vehicle.x");
+    let a0 = vr("a0");
+    // SAFETY: all arrays below have the length passed; FMU states come from this instance.
+    unsafe {
+        match name {
+            "fmi2SetDebugLogging" => fmi2SetDebugLogging(c, fmi2True, 0, std::ptr::null()),
+            "fmi2FreeInstance" => {
+                fmi2FreeInstance(c);
+                f.c = std::ptr::null_mut(); // freed: Drop frees NULL (a no-op)
+                fmi2Status::fmi2OK
+            }
+            "fmi2SetupExperiment" => fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            "fmi2EnterInitializationMode" => fmi2EnterInitializationMode(c),
+            "fmi2ExitInitializationMode" => fmi2ExitInitializationMode(c),
+            "fmi2Terminate" => fmi2Terminate(c),
+            "fmi2Reset" => fmi2Reset(c),
+            "fmi2GetReal" => {
+                let vrs = [a0, x, vr("vehicle.v0")];
+                let mut out = [0.0; 3];
+                fmi2GetReal(c, vrs.as_ptr(), 3, out.as_mut_ptr())
+            }
+            "fmi2GetInteger" => fmi2GetInteger(c, &vr("bridge.nSpans"), 1, &mut 0),
+            "fmi2GetBoolean" => fmi2GetBoolean(c, &vr("contact.continuous"), 1, &mut 0),
+            "fmi2GetString" => {
+                let mut s: *const c_char = std::ptr::null();
+                fmi2GetString(c, &vr("road.profileFile"), 1, &mut s)
+            }
+            "fmi2SetReal" => fmi2SetReal(c, &a0, 1, &-1.0),
+            // Integer, Boolean and String variables are all fixed parameters: setting them is
+            // valid before fmi2ExitInitializationMode only (the values are the defaults).
+            "fmi2SetInteger" => fmi2SetInteger(c, &vr("bridge.nSpans"), 1, &3),
+            "fmi2SetBoolean" => fmi2SetBoolean(c, &vr("contact.continuous"), 1, &fmi2True),
+            "fmi2SetString" => fmi2SetString(c, &vr("road.profileFile"), 1, &c"".as_ptr()),
+            "fmi2GetFMUstate" => fmi2GetFMUstate(c, &mut ctx.extra),
+            "fmi2SetFMUstate" => fmi2SetFMUstate(c, ctx.state),
+            "fmi2FreeFMUstate" => fmi2FreeFMUstate(c, &mut ctx.state),
+            "fmi2SerializedFMUstateSize" => fmi2SerializedFMUstateSize(c, ctx.state, &mut 0),
+            "fmi2SerializeFMUstate" => {
+                let mut buf = vec![0u8; ctx.bytes.len()];
+                fmi2SerializeFMUstate(c, ctx.state, buf.as_mut_ptr().cast(), buf.len())
+            }
+            "fmi2DeSerializeFMUstate" => fmi2DeSerializeFMUstate(
+                c,
+                ctx.bytes.as_ptr().cast(),
+                ctx.bytes.len(),
+                &mut ctx.extra,
+            ),
+            "fmi2GetDirectionalDerivative" => {
+                let mut dv = 0.0;
+                fmi2GetDirectionalDerivative(c, &x, 1, &a0, 1, &1.0, &mut dv)
+            }
+            "fmi2SetRealInputDerivatives" => fmi2SetRealInputDerivatives(c, &a0, 1, &1, &0.5),
+            "fmi2GetRealOutputDerivatives" => fmi2GetRealOutputDerivatives(c, &x, 1, &1, &mut 0.0),
+            "fmi2DoStep" => fmi2DoStep(c, 0.01, 0.01, fmi2True),
+            "fmi2CancelStep" => fmi2CancelStep(c),
+            "fmi2GetStatus" => fmi2GetStatus(c, fmi2DoStepStatus, &mut fmi2Status::fmi2OK),
+            "fmi2GetRealStatus" => fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut 0.0),
+            "fmi2GetIntegerStatus" => fmi2GetIntegerStatus(c, fmi2LastSuccessfulTime, &mut 0),
+            "fmi2GetBooleanStatus" => fmi2GetBooleanStatus(c, fmi2Terminated, &mut 0),
+            "fmi2GetStringStatus" => {
+                let mut s: *const c_char = std::ptr::null();
+                fmi2GetStringStatus(c, fmi2PendingStatus, &mut s)
+            }
+            other => panic!("no call for {other}"),
+        }
+    }
+}
+
+/// The standard's outcome of an allowed call with the arguments of `call`, in `state`.
+fn allowed_outcome(name: &str, state: FmiState) -> Allowed {
+    use Allowed::*;
+    match name {
+        "fmi2EnterInitializationMode" => Ok(Some(FmiState::InitializationMode)),
+        "fmi2ExitInitializationMode" => Ok(Some(FmiState::StepComplete)),
+        "fmi2Terminate" => Ok(Some(FmiState::Terminated)),
+        "fmi2Reset" => Ok(Some(FmiState::Instantiated)),
+        // The FMU state was taken right after instantiation.
+        "fmi2SetFMUstate" => Ok(Some(FmiState::Instantiated)),
+        "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString"
+            if state == FmiState::StepComplete =>
+        {
+            // variability = fixed: settable only before fmi2ExitInitializationMode.
+            Fails("cannot be set: fixed parameters")
+        }
+        "fmi2GetDirectionalDerivative" => Fails("providesDirectionalDerivative = false"),
+        "fmi2GetStatus" => Fails("there is no asynchronous step"),
+        "fmi2GetIntegerStatus" => Fails("fmi2LastSuccessfulTime is a Real status"),
+        "fmi2GetStringStatus" => Fails("there is no asynchronous step"),
+        _ => Ok(None),
+    }
+}
+
+/// Runs one case; returns a description of the mismatch, if any.
+fn run_case(name: &str, state: FmiState) -> Option<String> {
+    let mut f = Fmu::new("matrix");
+    let mut ctx = Ctx {
+        state: std::ptr::null_mut(),
+        extra: std::ptr::null_mut(),
+        bytes: Vec::new(),
+    };
+    f.ok(unsafe { fmi2GetFMUstate(f.c, &mut ctx.state) });
+    let mut n = 0usize;
+    f.ok(unsafe { fmi2SerializedFMUstateSize(f.c, ctx.state, &mut n) });
+    ctx.bytes = vec![0u8; n];
+    f.ok(unsafe { fmi2SerializeFMUstate(f.c, ctx.state, ctx.bytes.as_mut_ptr().cast(), n) });
+    drive(&f, state);
+    let errors_before = f.errors().len();
+
+    let status = call(name, &mut f, &mut ctx);
+    let mut problems = Vec::new();
+    let new_errors: Vec<String> = if name == "fmi2FreeInstance" {
+        Vec::new()
+    } else {
+        f.errors()[errors_before..].to_vec()
+    };
+    let allowed = fmu_allows(name, state);
+    let (want_status, want_state, want_text): (fmi2Status, Option<FmiState>, Option<String>) =
+        if name == "fmi2FreeInstance" {
+            (fmi2Status::fmi2OK, None, None)
+        } else if !allowed {
+            (
+                fmi2Status::fmi2Error,
+                Some(FmiState::Error),
+                Some(format!("{name} is not allowed in state {}", state.name())),
+            )
+        } else {
+            match allowed_outcome(name, state) {
+                Allowed::Ok(next) => (fmi2Status::fmi2OK, Some(next.unwrap_or(state)), None),
+                Allowed::Fails(text) => (
+                    fmi2Status::fmi2Error,
+                    Some(FmiState::Error),
+                    Some(text.to_string()),
+                ),
+            }
+        };
+    if status != want_status {
+        problems.push(format!("status {status:?}, expected {want_status:?}"));
+    }
+    if let Some(text) = &want_text {
+        if !new_errors.iter().any(|m| m.contains(text.as_str())) {
+            problems.push(format!(
+                "no error message containing {text:?}: {new_errors:?}"
+            ));
+        }
+    } else if !new_errors.is_empty() {
+        problems.push(format!("unexpected errors {new_errors:?}"));
+    }
+    if let Some(want) = want_state {
+        let got = phase(&f);
+        if got != want {
+            problems.push(format!("state afterwards {got:?}, expected {want:?}"));
+        }
+    }
+    // Cleanup: FMU states are freeable in every reachable state, then the instance.
+    if !f.c.is_null() {
+        for s in [&mut ctx.state, &mut ctx.extra] {
+            if !s.is_null() {
+                let st = unsafe { fmi2FreeFMUstate(f.c, s) };
+                if st != fmi2Status::fmi2OK || !s.is_null() {
+                    problems.push(format!("fmi2FreeFMUstate afterwards: {st:?}"));
+                }
+            }
+        }
+    }
+    drop(f); // fmi2FreeInstance
+    (!problems.is_empty()).then(|| format!("{name} in {}: {}", state.name(), problems.join("; ")))
+}
+
+#[test]
+fn every_function_in_every_reachable_state() {
+    let mut cases = 0;
+    let mut failures = Vec::new();
+    for (name, _) in STANDARD {
+        for state in STATES {
+            cases += 1;
+            if let Some(problem) = run_case(name, state) {
+                failures.push(problem);
+            }
+        }
+    }
+    println!("call matrix: {cases} cases, {} failures", failures.len());
+    assert_eq!(cases, 31 * 5);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn deviations_are_the_documented_ones_only() {
+    // Every deviation entry must really be a place where the standard says no (otherwise it
+    // is not a deviation and the list hides nothing).
+    for (name, state, why) in DEVIATIONS {
+        assert!(!standard_allows(name, *state), "{name} {state:?}: {why}");
+    }
+}
+
+// ---- The known master mistakes, as explicit sequences. ----
+
+#[test]
+fn get_after_set_without_do_step() {
+    let f = Fmu::ready("get_after_set");
+    f.ok(f.step(0.0, 0.01));
+    let x = f.real("vehicle.x");
+    f.ok(f.set_real("a0", 2.5));
+    assert_eq!(f.real("a0"), 2.5);
+    assert_eq!(
+        f.real("vehicle.a"),
+        2.5,
+        "vehicle.a is direct feedthrough of a0"
+    );
+    assert_eq!(
+        f.real("vehicle.x"),
+        x,
+        "the state must not move without fmi2DoStep"
+    );
+    f.ok(f.step(0.01, 0.01));
+    assert!(f.real("vehicle.x") > x);
+    assert_eq!(phase(&f), FmiState::StepComplete);
+}
+
+#[test]
+fn inputs_set_while_instantiated_are_used() {
+    let f = Fmu::new("input_instantiated");
+    f.ok(f.set_real("a0", -4.0));
+    f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+    f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+    f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
+    f.ok(f.step(0.0, 0.1));
+    assert!((f.real("vehicle.v") - (30.0 - 0.4)).abs() < 1e-9);
+}
+
+#[test]
+fn terminate_after_error_is_refused_reset_recovers() {
+    let f = Fmu::ready("terminate_after_error");
+    assert_eq!(f.step(1.0, 0.01), fmi2Status::fmi2Error);
+    assert!(
+        f.last_error().contains("does not match"),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2Status::fmi2Error);
+    assert!(f
+        .last_error()
+        .contains("fmi2Terminate is not allowed in state error"));
+    f.ok(unsafe { fmi2Reset(f.c) });
+    assert_eq!(phase(&f), FmiState::Instantiated);
+    f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+    f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+    f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
+    f.ok(f.step(0.0, 0.01));
+    f.ok(unsafe { fmi2Terminate(f.c) });
+}
+
+#[test]
+fn reset_after_error_gives_the_same_run_as_a_fresh_instance() {
+    let fresh = Fmu::ready("fresh");
+    f_run(&fresh);
+    let reference = fresh.output_bits();
+
+    let f = Fmu::ready("reset_after_error");
+    f.ok(f.set_real("a0", 3.0));
+    f.ok(f.step(0.0, 0.05));
+    assert_eq!(f.set_real("vehicle.m1", 5.0), fmi2Status::fmi2Error); // fixed parameter
+    assert_eq!(phase(&f), FmiState::Error);
+    f.ok(unsafe { fmi2Reset(f.c) });
+    f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+    f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+    f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
+    f_run(&f);
+    assert_eq!(
+        f.output_bits(),
+        reference,
+        "reset must restore the start values"
+    );
+}
+
+fn f_run(f: &Fmu) {
+    for k in 0..20 {
+        f.ok(f.set_real("a0", -1.0));
+        f.ok(f.step(k as f64 * 0.01, 0.01));
+    }
+}
+
+#[test]
+fn free_instance_null_is_harmless() {
+    // SAFETY: NULL is a valid argument (nothing to free).
+    unsafe { fmi2FreeInstance(std::ptr::null_mut()) };
+    let f = Fmu::new("after_null_free");
+    assert_eq!(phase(&f), FmiState::Instantiated);
+}
+
+#[test]
+fn calls_after_terminate() {
+    let f = Fmu::ready("after_terminate");
+    f.ok(f.step(0.0, 0.01));
+    f.ok(unsafe { fmi2Terminate(f.c) });
+    // Reads and status are fine after fmi2Terminate.
+    let x = f.real("vehicle.x");
+    let mut t = 0.0;
+    f.ok(unsafe { fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, &mut t) });
+    assert_eq!(t, 0.01);
+    assert_eq!(f.real("vehicle.x"), x);
+    // Stepping again is not (and moves the instance to Error) ...
+    assert_eq!(f.step(0.01, 0.01), fmi2Status::fmi2Error);
+    assert!(f
+        .last_error()
+        .contains("fmi2DoStep is not allowed in state terminated"));
+    assert_eq!(phase(&f), FmiState::Error);
+    // ... from which fmi2Reset recovers.
+    f.ok(unsafe { fmi2Reset(f.c) });
+    assert_eq!(phase(&f), FmiState::Instantiated);
+    // Terminating twice is refused too.
+    let g = Fmu::ready("terminate_twice");
+    g.ok(unsafe { fmi2Terminate(g.c) });
+    assert_eq!(unsafe { fmi2Terminate(g.c) }, fmi2Status::fmi2Error);
+    assert!(g
+        .last_error()
+        .contains("fmi2Terminate is not allowed in state terminated"));
+}
+
+#[test]
+fn set_input_after_terminate_is_refused() {
+    let f = Fmu::ready("set_after_terminate");
+    f.ok(unsafe { fmi2Terminate(f.c) });
+    assert_eq!(f.set_real("a0", 1.0), fmi2Status::fmi2Error);
+    assert!(f
+        .last_error()
+        .contains("fmi2SetReal is not allowed in state terminated"));
+    assert_eq!(phase(&f), FmiState::Error);
+}
