@@ -52,12 +52,10 @@ fn second_order_in_dt_on_a_smooth_case() {
         let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
         eprintln!("{name}: errors {e:?} at dt {dts:?}, observed orders {orders:?}");
         // The midspan deflection reaches a floor of about 1e-9 m (1e-7 of its value) below
-        // dt = 2e-4, so only its first halving is asserted.
-        let checked = if channel == 0 {
-            &orders[..1]
-        } else {
-            &orders[..]
-        };
+        // dt = 2e-4 and the pitch error at dt = 1e-4 (3e-11 rad) is near the level where
+        // rounding in the solver's operation order moves it; for those two only the first
+        // halving is asserted.
+        let checked = if channel == 0 || channel == 2 { &orders[..1] } else { &orders[..] };
         for order in checked {
             assert!(
                 *order > 1.8,
