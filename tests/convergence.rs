@@ -55,7 +55,11 @@ fn second_order_in_dt_on_a_smooth_case() {
         // dt = 2e-4 and the pitch error at dt = 1e-4 (3e-11 rad) is near the level where
         // rounding in the solver's operation order moves it; for those two only the first
         // halving is asserted.
-        let checked = if channel == 0 || channel == 2 { &orders[..1] } else { &orders[..] };
+        let checked = if channel == 0 || channel == 2 {
+            &orders[..1]
+        } else {
+            &orders[..]
+        };
         for order in checked {
             assert!(
                 *order > 1.8,

@@ -235,8 +235,16 @@ pub fn correct_bridge(
                 continue;
             }
             let column = cache.column(dof);
-            for &k in cache.support(dof) {
-                x_b[k as usize] -= s * column[k as usize];
+            let support = cache.support(dof);
+            if 2 * support.len() > x_b.len() {
+                // Short bridges: the column is nearly full, a contiguous pass is faster.
+                for (x, col) in x_b.iter_mut().zip(column) {
+                    *x -= s * col;
+                }
+            } else {
+                for &k in support {
+                    x_b[k as usize] -= s * column[k as usize];
+                }
             }
         }
     }
