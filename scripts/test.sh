@@ -11,7 +11,7 @@ echo "== cargo test --release"
 cargo test --release
 echo "== build the FMU"
 python3 scripts/build_fmu.py
-echo "== pytest tests/python"
-.venv/bin/python -m pytest tests/python -q
 echo "== leak check of the shared library under valgrind"
 bash scripts/leak_check.sh 1000
+echo "== pytest tests/python"
+.venv/bin/python -m pytest tests/python -q
