@@ -444,7 +444,14 @@ fn main() {
     let mut ex2_total = Vec::new();
     for path in [SolvePath::LowRank, SolvePath::Monolithic] {
         if keep("ex2") && keep_path(path) {
-            let (o, total) = bench_ex2(path, if path.is_low_rank() { ex2_runs } else { 3 });
+            let (o, total) = bench_ex2(
+                path,
+                if path == SolvePath::LowRank {
+                    ex2_runs
+                } else {
+                    3
+                },
+            );
             print_row(&o);
             ex2_total.push((path, total));
             results.push(o);

@@ -73,7 +73,8 @@ impl ContactShape {
 pub fn shape_at(mesh: &Mesh, x: f64, direction: Direction) -> Option<ContactShape> {
     let (i, s) = mesh.locate_on_deck(x)?;
     let element = mesh.deck_elements[i];
-    let (l, _, _) = mesh.element_geometry(element);
+    // Deck elements lie along X: their length is the spacing of their nodes.
+    let l = mesh.deck_x[i + 1] - mesh.deck_x[i];
     let [a, b] = mesh.elements[element].nodes;
     let mut shape = ContactShape::default();
     let mut push = |dof: Option<usize>, weight: f64| {

@@ -121,13 +121,6 @@ impl ColumnCache {
         let s = self.dof_slot[dof] as usize;
         &self.support[s * self.n..s * self.n + self.support_len[s]]
     }
-
-    /// Drops every cached column (after the factor changed).
-    pub fn clear(&mut self) {
-        self.slot_dof.iter_mut().for_each(|d| *d = usize::MAX);
-        self.slot_stamp.iter_mut().for_each(|s| *s = 0);
-        self.dof_slot.iter_mut().for_each(|s| *s = NO_SLOT);
-    }
 }
 
 /// Scratch of the contact system, sized once for the number of contacts.

@@ -24,7 +24,7 @@ pub use contact::{shape_at, ContactShape, ContactSpec};
 pub use low_rank::ColumnCache;
 
 use super::assembly::BridgeMatrices;
-use super::config::{SimulationConfig, SolvePath};
+use super::config::SimulationConfig;
 use super::damping::{natural_frequencies, Rayleigh};
 use super::error::PhysicsError;
 use super::kinematics::AveragedMotion;
@@ -476,11 +476,4 @@ fn initial_bridge_acceleration(
         masses.bridge.solve_in_place(&mut force);
     }
     force
-}
-
-impl SolvePath {
-    /// Whether this is the low-rank path.
-    pub fn is_low_rank(self) -> bool {
-        self == SolvePath::LowRank
-    }
 }
