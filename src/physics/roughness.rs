@@ -183,8 +183,8 @@ impl Iso8608 {
         check(
             "nMin",
             self.n_min,
-            self.n_min > 0.0 && self.n_min <= 100.0,
-            "> 0 and <= 100 cycle/m",
+            (1e-3..=100.0).contains(&self.n_min),
+            ">= 0.001 and <= 100 cycle/m",
         )?;
         check(
             "nMax",
@@ -269,22 +269,119 @@ impl RoadProfile {
         let x: Vec<f64> = (0..count)
             .map(|i| (spec.x_start + i as f64 * spec.dx).min(spec.x_end))
             .collect();
-        let r = x
-            .iter()
-            .map(|&xi| {
-                harmonics
-                    .iter()
-                    .map(|&(n, amp, phase)| amp * (2.0 * PI * n * xi + phase).cos())
-                    .sum()
-            })
-            .collect();
+        let r = synthesize(&harmonics, &x, spec.x_start, spec.dx);
         RoadProfile::table(x, r)
     }
+}
+
+/// Samples between exact re-evaluations of a harmonic's phase in [`synthesize`].
+const RESYNC: usize = 256;
+/// Harmonics advanced side by side in [`synthesize`].
+const LANES: usize = 8;
+/// (n, amplitude, phase) of [`LANES`] harmonics.
+type Lanes = [(f64, f64, f64); LANES];
+/// (sin, cos) of the phase step 2 pi n dx of each of [`LANES`] harmonics.
+type Rotations = [(f64, f64); LANES];
+
+/// `r(x_i) = sum_k amp_k cos(2 pi n_k x_i + phase_k)` on the grid `x_i = x_start + i dx` (the
+/// last sample may be clamped short of the grid: it is summed directly).
+///
+/// One harmonic at a time, advancing its phase by a rotation (cos, sin of `2 pi n dx`) from
+/// sample to sample instead of calling `cos` per sample and harmonic: the same sum at a
+/// fraction of the cost (the 1000 harmonics x 1e6 samples of a 12 km deck were 1e9 `cos`
+/// calls). The rotation's round-off grows by about 1 ulp per sample, so the phase is
+/// re-evaluated exactly every [`RESYNC`] samples: the difference to the direct sum is 1.3e-13
+/// of the amplitude sum on a 1.26 km road, the size of the direct sum's own rounding (its
+/// phases 2 pi n x reach 8e4 rad, whose ulp is 1.5e-11 rad; unit test
+/// `synthesis_equals_the_direct_sum`).
+fn synthesize(harmonics: &[(f64, f64, f64)], x: &[f64], x_start: f64, dx: f64) -> Vec<f64> {
+    let mut r = vec![0.0; x.len()];
+    let Some(last) = x.len().checked_sub(1) else {
+        return r;
+    };
+    let on_grid = if x[last] == x_start + last as f64 * dx {
+        x.len()
+    } else {
+        last
+    };
+    // LANES harmonics side by side: independent rotations the CPU runs in parallel (one
+    // harmonic alone is a chain of dependent multiplications). Padding harmonics have amp 0.
+    // Blocks of samples outside, harmonics inside: a block of r stays in the L1 cache.
+    let groups: Vec<(Lanes, Rotations)> = harmonics
+        .chunks(LANES)
+        .map(|group| {
+            let mut lanes = [(0.0, 0.0, 0.0); LANES];
+            lanes[..group.len()].copy_from_slice(group);
+            let rot = lanes.map(|(n, _, _)| (2.0 * PI * n * dx).sin_cos());
+            (lanes, rot)
+        })
+        .collect();
+    for (b, block) in r[..on_grid].chunks_mut(RESYNC).enumerate() {
+        let x0 = x_start + (b * RESYNC) as f64 * dx;
+        for (lanes, rot) in &groups {
+            let (mut s, mut c) = ([0.0; LANES], [0.0; LANES]);
+            for (k, &(n, _, phase)) in lanes.iter().enumerate() {
+                (s[k], c[k]) = (2.0 * PI * n * x0 + phase).sin_cos();
+            }
+            for ri in block.iter_mut() {
+                let mut sum = 0.0;
+                for k in 0..LANES {
+                    sum += lanes[k].1 * c[k];
+                    let (sin_w, cos_w) = rot[k];
+                    (c[k], s[k]) = (c[k] * cos_w - s[k] * sin_w, s[k] * cos_w + c[k] * sin_w);
+                }
+                *ri += sum;
+            }
+        }
+    }
+    if on_grid == last {
+        r[last] = harmonics
+            .iter()
+            .map(|&(n, amp, phase)| amp * (2.0 * PI * n * x[last] + phase).cos())
+            .sum();
+    }
+    r
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn synthesis_equals_the_direct_sum() {
+        let spec = Iso8608 {
+            gd_n0: 64e-6,
+            waviness: 2.0,
+            n_min: 0.011,
+            n_max: 10.0,
+            seed: 3,
+            x_start: -24.0,
+            x_end: 1234.5678, // not on the grid: the last sample is clamped
+            dx: 1.0 / 80.0,
+        };
+        let RoadProfile::Table { x, r } = RoadProfile::iso8608(&spec).unwrap() else {
+            panic!("a table")
+        };
+        let harmonics = spec.harmonics();
+        let scale: f64 = harmonics.iter().map(|h| h.1).sum();
+        let worst = x
+            .iter()
+            .zip(&r)
+            .map(|(&xi, &ri)| {
+                let direct: f64 = harmonics
+                    .iter()
+                    .map(|&(n, amp, phase)| amp * (2.0 * PI * n * xi + phase).cos())
+                    .sum();
+                (ri - direct).abs()
+            })
+            .fold(0.0, f64::max);
+        // Measured 1.3e-13 (see `synthesize`); 1e-12 leaves room for other libm roundings.
+        assert!(
+            worst < 1e-12 * scale,
+            "{worst:e} vs amplitude sum {scale:e}"
+        );
+        assert_eq!(*x.last().unwrap(), 1234.5678);
+    }
 
     #[test]
     fn table_interpolates_linearly_and_is_zero_outside() {
