@@ -3,15 +3,20 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup_venv.sh
+bash scripts/install_system_deps.sh  # libtbb12 (+ unzip) for ecospy, only when missing
 echo "== cargo fmt --check"
 cargo fmt --check
+cargo fmt --check --manifest-path fuzz/Cargo.toml
 echo "== cargo clippy --all-targets -- -D warnings"
 cargo clippy --all-targets -- -D warnings
+cargo clippy --manifest-path fuzz/Cargo.toml --all-targets -- -D warnings
 echo "== cargo test --release"
 cargo test --release
 echo "== build the FMU"
 python3 scripts/build_fmu.py
 echo "== leak check of the shared library under valgrind"
-bash scripts/leak_check.sh 1000
+bash scripts/leak_check.sh 10000
+echo "== fuzzing, 60 s per target"
+bash scripts/fuzz.sh 60
 echo "== pytest tests/python"
 .venv/bin/python -m pytest tests/python -q

@@ -25,13 +25,6 @@ fn fails(f: &Fmu, status: fmi2Status, words: &[&str]) {
 }
 
 /// Instantiated, set up and in initialization mode.
-fn in_init(name: &str) -> Fmu {
-    let f = Fmu::new(name);
-    f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
-    f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
-    f
-}
-
 #[test]
 fn null_instance_to_every_function() {
     let n = std::ptr::null_mut();
@@ -446,7 +439,7 @@ fn non_finite_values_for_every_real_input_and_parameter() {
 /// Sets one parameter in initialization mode and expects fmi2ExitInitializationMode to fail
 /// naming it, its value and the allowed range.
 fn exit_fails(name: &str, set: impl FnOnce(&Fmu) -> fmi2Status, value_text: &str) {
-    let f = in_init(name);
+    let f = Fmu::in_init(name);
     f.ok(set(&f));
     let status = unsafe { fmi2ExitInitializationMode(f.c) };
     fails(
@@ -481,6 +474,8 @@ fn absurd_parameters_are_rejected_at_exit_initialization() {
         ("solver.dt", 0.0, "0"),
         ("solver.dt", -1e-3, "-0.001"),
         ("solver.dt", 2.0, "2"),
+        ("solver.dt", 1e-300, "1e-300"),
+        ("solver.dt", 5e-9, "5e-9"),
         ("solver.beta", 0.1, "0.1"),
         ("solver.gamma", 0.4, "0.4"),
         ("g", -9.81, "-9.81"),
@@ -498,8 +493,17 @@ fn absurd_parameters_are_rejected_at_exit_initialization() {
     ] {
         exit_fails(name, |f| f.set_integer(name, n), &n.to_string());
     }
+    // Each count is allowed alone, but together they would take tens of GB: refused, named.
+    let f = Fmu::in_init("huge_bridge");
+    f.ok(f.set_integer("bridge.nSpans", 1000));
+    f.ok(f.set_integer("bridge.elementsPerSpan", 1000));
+    fails(
+        &f,
+        unsafe { fmi2ExitInitializationMode(f.c) },
+        &["bridge.nSpans = 1000", "at most 250000 elements"],
+    );
     // A large solver.dt (bigger than the communication step) is fine.
-    let f = in_init("big_dt");
+    let f = Fmu::in_init("big_dt");
     f.ok(f.set_real("solver.dt", 0.05));
     f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
     f.ok(f.step(0.0, 0.01));
@@ -593,6 +597,22 @@ fn bad_resource_locations() {
         unsafe { fmi2ExitInitializationMode(f.c) },
         &["/nonexistent/vb_resources/road.csv"],
     );
+}
+
+#[test]
+fn road_profile_file_must_be_a_regular_file() {
+    // A device never ends (/dev/zero would fill the memory, a FIFO would block): refused by
+    // its kind before it is read. A folder likewise.
+    for file in ["/dev/zero", "file:///dev/zero", "/dev/null", "/tmp"] {
+        let f = Fmu::in_init("profile_device");
+        let name = CString::new(file).unwrap();
+        f.ok(unsafe { fmi2SetString(f.c, &vr("road.profileFile"), 1, &name.as_ptr()) });
+        fails(
+            &f,
+            unsafe { fmi2ExitInitializationMode(f.c) },
+            &["road.profileFile", "not a regular file"],
+        );
+    }
 }
 
 /// xorshift64*: a deterministic PRNG for the garbage bytes.

@@ -247,11 +247,14 @@ impl Instance {
         if v.variable().spec.causality != Causality::Output {
             return Ok(self.values.real(v));
         }
-        if matches!(
-            self.phase,
-            FmiState::Instantiated | FmiState::InitializationMode
-        ) {
-            // Outputs before initialization: their t = 0 values for the current parameters.
+        if self.sim.is_none()
+            || matches!(
+                self.phase,
+                FmiState::Instantiated | FmiState::InitializationMode
+            )
+        {
+            // Outputs before initialization (also in Error reached before it): their t = 0
+            // values for the current parameters.
             self.ensure_simulation()?;
         }
         let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation {
@@ -366,12 +369,17 @@ impl Instance {
 
     /// `fmi2GetRealOutputDerivatives` for one output: orders 1 and 2 of the displacement
     /// outputs (vehicle.x, vehicle.v3/phi/v1/v2/u3/u1/u2, sensor[k].w/u).
-    pub fn output_derivative(&self, vr: u32, order: i32) -> Result<f64, ModelError> {
+    /// Before initialization (in Error reached before it) the t = 0 derivatives, as for
+    /// [`Instance::get_real`].
+    pub fn output_derivative(&mut self, vr: u32, order: i32) -> Result<f64, ModelError> {
         let arg = |reason: String| ModelError::Argument {
             function: "fmi2GetRealOutputDerivatives",
             reason,
         };
         let v = Self::lookup(vr, VarType::Real)?;
+        if self.sim.is_none() {
+            self.ensure_simulation()?;
+        }
         let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation {
             function: "fmi2GetRealOutputDerivatives",
         })?;
@@ -491,13 +499,18 @@ impl Instance {
         match &snap.physics {
             Some(state) => {
                 let reuse = matches!(&self.sim_values, Some(v) if v.same_parameters(&snap.values));
-                if !reuse || self.sim.is_none() {
-                    let config = build_config(&snap.values, self.resources.as_deref())?;
-                    self.sim = Some(Simulation::new(config)?);
-                    self.sim_values = Some(snap.values.clone());
-                }
-                if let Some(sim) = self.sim.as_mut() {
-                    sim.restore(state)?;
+                match self.sim.as_mut() {
+                    // Simulation::restore checks everything before it changes anything.
+                    Some(sim) if reuse => sim.restore(state)?,
+                    _ => {
+                        // Built and restored aside: a snapshot that fails to restore leaves
+                        // the instance's simulation and its parameters as they were.
+                        let config = build_config(&snap.values, self.resources.as_deref())?;
+                        let mut sim = Simulation::new(config)?;
+                        sim.restore(state)?;
+                        self.sim = Some(sim);
+                        self.sim_values = Some(snap.values.clone());
+                    }
                 }
             }
             None => {

@@ -89,6 +89,36 @@ fn check_sensors(values: &Values, deck_length: f64) -> Result<(), ModelError> {
     Ok(())
 }
 
+/// Largest road profile file read (bytes): 1e7 samples of about 40 characters.
+pub const MAX_PROFILE_BYTES: u64 = 400 << 20;
+
+/// Reads a road profile table. Only a regular file of at most [`MAX_PROFILE_BYTES`] is read:
+/// a device such as `/dev/zero` would never end, a FIFO would block the importer.
+fn read_profile(path: &Path) -> Result<String, ModelError> {
+    use std::io::Read;
+    let fail = |what: String| ModelError::Resource {
+        reason: format!(
+            "cannot read road.profileFile \"{}\": {what}",
+            path.display()
+        ),
+    };
+    let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(fail("not a regular file".into()));
+    }
+    if meta.len() > MAX_PROFILE_BYTES {
+        return Err(fail(format!(
+            "{} bytes is more than the {MAX_PROFILE_BYTES} allowed",
+            meta.len()
+        )));
+    }
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_PROFILE_BYTES).read_to_string(&mut text))
+        .map_err(|e| fail(e.to_string()))?;
+    Ok(text)
+}
+
 fn road(
     values: &Values,
     resources: Option<&Path>,
@@ -103,24 +133,31 @@ fn road(
         if gd > 0.0 {
             return Err(param_err(Vr::RoadGd, gd, "0 when road.profileFile is set"));
         }
-        let path = resolve_resource(file, resources)?;
-        let text = std::fs::read_to_string(&path).map_err(|e| ModelError::Resource {
-            reason: format!("cannot read road.profileFile \"{}\": {e}", path.display()),
+        let path = resolve_resource(file, resources).map_err(|e| ModelError::Resource {
+            reason: format!("road.profileFile: {e}"),
         })?;
-        return Ok(RoadProfile::parse_csv(&text)?);
+        return RoadProfile::parse_csv(&read_profile(&path)?).map_err(|e| ModelError::Resource {
+            reason: format!("road.profileFile \"{}\": {e}", path.display()),
+        });
     }
     if gd == 0.0 {
         return Ok(RoadProfile::Flat);
     }
     let (n_min, n_max) = (values.real(Vr::RoadNMin), values.real(Vr::RoadNMax));
-    if !(n_min.is_finite() && n_min > 0.0) {
-        return Err(param_err(Vr::RoadNMin, n_min, "> 0 cycle/m"));
+    // nMin >= 1e-3 (wavelengths up to 1 km): below it the PSD Gd (n / n0)^-w overflows (a
+    // road of NaN; found by fuzz/fuzz_targets/parameters.rs, tests/regression_fuzz.rs).
+    if !(n_min.is_finite() && (1e-3..=100.0).contains(&n_min)) {
+        return Err(param_err(
+            Vr::RoadNMin,
+            n_min,
+            ">= 0.001 and <= 100 cycle/m",
+        ));
     }
-    if !(n_max.is_finite() && n_max > n_min && n_max <= 1e3) {
+    if !(n_max.is_finite() && n_max > n_min && n_max <= 100.0) {
         return Err(param_err(
             Vr::RoadNMax,
             n_max,
-            "> road.nMin and <= 1000 cycle/m",
+            "> road.nMin and <= 100 cycle/m",
         ));
     }
     let seed = values.integer(Vr::RoadSeed);

@@ -57,7 +57,9 @@ fn bytes_to_path(bytes: Vec<u8>) -> Option<PathBuf> {
 
 /// Whether `s` starts with the `file:` scheme (case-insensitive).
 pub fn is_file_uri(s: &str) -> bool {
-    s.len() >= 5 && s[..5].eq_ignore_ascii_case("file:") && s.is_char_boundary(5)
+    // `get`, not `s[..5]`: a multi-byte character within the first five bytes must not panic
+    // (found by fuzz/fuzz_targets/parameters.rs; tests/regression_fuzz.rs).
+    s.get(..5).is_some_and(|p| p.eq_ignore_ascii_case("file:"))
 }
 
 /// Converts a `file:` URI to a local path.

@@ -5,6 +5,12 @@ use super::error::PhysicsError;
 use super::newmark::NewmarkParams;
 use super::roughness::RoadProfile;
 
+/// Largest bridge, in finite elements (deck and piers together).
+pub const MAX_BRIDGE_ELEMENTS: usize = 250_000;
+/// Smallest `solver.dt` (s): below it the Newmark matrix `M / (beta dt^2)` swamps the
+/// stiffness in double precision (and a 1 ms step would need 1e5 substeps).
+pub const MIN_DT: f64 = 1e-8;
+
 /// Cross-section and material of a frame member.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Section {
@@ -227,6 +233,20 @@ impl SimulationConfig {
         count("bridge.nSpans", b.n_spans)?;
         count("bridge.elementsPerSpan", b.elements_per_span)?;
         count("bridge.elementsPerPier", b.elements_per_pier)?;
+        // An element costs about 3.6 kB (25 MB measured for 300 spans, 6,903 elements): the cap
+        // keeps an instance under about 1 GB instead of letting a mistyped count exhaust memory
+        // (an allocation failure aborts the importer's process; it cannot be reported).
+        let elements = b
+            .n_spans
+            .saturating_mul(b.elements_per_span)
+            .saturating_add((b.n_spans + 1).saturating_mul(b.elements_per_pier));
+        if elements > MAX_BRIDGE_ELEMENTS {
+            return Err(out_of_range(
+                "bridge.nSpans",
+                b.n_spans as f64,
+                "small enough for at most 250000 elements: nSpans * elementsPerSpan + (nSpans + 1) * elementsPerPier",
+            ));
+        }
         positive("bridge.spanLength", b.span_length)?;
         positive("bridge.pierHeight", b.pier_height)?;
         section("bridge", &b.deck)?;
@@ -275,8 +295,8 @@ impl SimulationConfig {
             }
         }
         positive_max("g", self.g, 1e3).or_else(|e| if self.g == 0.0 { Ok(()) } else { Err(e) })?;
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            return Err(out_of_range("solver.dt", self.dt, "> 0 and <= 1 s"));
+        if !(self.dt.is_finite() && (MIN_DT..=1.0).contains(&self.dt)) {
+            return Err(out_of_range("solver.dt", self.dt, ">= 1e-8 and <= 1 s"));
         }
         self.newmark.validate()?;
         Ok(())

@@ -196,14 +196,18 @@ impl Mesh {
         deck_x: Vec<f64>,
         piers: Vec<Pier>,
     ) -> Mesh {
+        // Mark the fixed DOFs first: a search of `fixed` per DOF was quadratic in the bridge
+        // size (minutes at 1e5 spans; found by fuzz/fuzz_targets/deserialize_state.rs).
+        let mut is_fixed = vec![[false; NODE_DOFS]; nodes.len()];
+        for &(node, d) in fixed {
+            is_fixed[node][d] = true;
+        }
         let mut dofs = vec![[None; NODE_DOFS]; nodes.len()];
         let mut n_free = 0;
-        for (node, slots) in dofs.iter_mut().enumerate() {
-            for (d, slot) in slots.iter_mut().enumerate() {
-                if !fixed.contains(&(node, d)) {
-                    *slot = Some(n_free);
-                    n_free += 1;
-                }
+        for (slots, fixed) in dofs.iter_mut().zip(&is_fixed) {
+            for (slot, _) in slots.iter_mut().zip(fixed).filter(|(_, f)| !**f) {
+                *slot = Some(n_free);
+                n_free += 1;
             }
         }
         Mesh {

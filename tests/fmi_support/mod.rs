@@ -16,6 +16,9 @@ use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::variables::{by_name, Vr};
 
+pub mod sequence_ops;
+pub mod standard;
+
 /// One logged message.
 #[derive(Debug, Clone)]
 pub struct Record {
@@ -147,13 +150,32 @@ impl Fmu {
             .unwrap_or_else(|log| panic!("instantiate failed: {log:?}"))
     }
 
-    /// Instantiated, set up from t = 0 and initialized.
-    pub fn ready(name: &str) -> Fmu {
+    /// Instantiated, set up from t = 0, in initialization mode.
+    pub fn in_init(name: &str) -> Fmu {
         let f = Fmu::new(name);
         f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
         f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+        f
+    }
+
+    /// Instantiated, set up from t = 0 and initialized.
+    pub fn ready(name: &str) -> Fmu {
+        let f = Fmu::in_init(name);
         f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
         f
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_init(&self) -> fmi2Status {
+        // SAFETY: live instance.
+        unsafe { fmi2ExitInitializationMode(self.c) }
+    }
+
+    /// fmi2SetString of one variable.
+    pub fn set_string(&self, name: &str, text: &str) -> fmi2Status {
+        let text = CString::new(text).expect("no NUL in the text");
+        // SAFETY: one-element arrays; the string lives across the call.
+        unsafe { fmi2SetString(self.c, &vr(name), 1, &text.as_ptr()) }
     }
 
     pub fn ok(&self, s: fmi2Status) {
