@@ -197,7 +197,8 @@ impl Mesh {
         piers: Vec<Pier>,
     ) -> Mesh {
         // Mark the fixed DOFs first: a search of `fixed` per DOF was quadratic in the bridge
-        // size (minutes at 1e5 spans; found by fuzz/fuzz_targets/deserialize_state.rs).
+        // size (a 16,387-span bridge took > 30 s under the fuzzer; found by
+        // fuzz/fuzz_targets/deserialize_state.rs).
         let mut is_fixed = vec![[false; NODE_DOFS]; nodes.len()];
         for &(node, d) in fixed {
             is_fixed[node][d] = true;
