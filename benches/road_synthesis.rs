@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::Instant;
-use vehicle_bridge::physics::roughness::{Iso8608, RoadProfile};
+use vbi_physics::roughness::{Iso8608, RoadProfile};
 
 /// A class-C road (Gd = 64e-6 m³) sampled every 1/80 m (nMax = 10 cycle/m, the FMU's default).
 fn spec(samples: usize) -> Iso8608 {

@@ -18,9 +18,9 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use vehicle_bridge::physics::mesh::W;
-use vehicle_bridge::physics::sparse::Cholesky;
-use vehicle_bridge::physics::{
+use vbi_physics::mesh::W;
+use vbi_physics::sparse::Cholesky;
+use vbi_physics::{
     AccelerationInput, BridgeConfig, Simulation, SimulationConfig, SolvePath, TwoAxleVehicleConfig,
 };
 

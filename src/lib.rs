@@ -23,4 +23,3 @@
 
 pub mod fmi2;
 pub mod model;
-pub mod physics;

@@ -9,7 +9,7 @@ use fmi_support::*;
 use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::variables::{Causality, VARIABLES};
-use vehicle_bridge::physics::{AccelerationInput, BridgeConfig, Simulation, SimulationConfig};
+use vbi_physics::{AccelerationInput, BridgeConfig, Simulation, SimulationConfig};
 
 const DT: f64 = 1e-3;
 

@@ -121,8 +121,8 @@ fn a_very_long_viaduct_is_numbered_in_linear_time() {
     f.ok(f.step(0.0, 1e-3));
     assert!(f.real("sensor[1].w").is_finite());
 
-    use vehicle_bridge::physics::config::BridgeConfig;
-    use vehicle_bridge::physics::mesh::Mesh;
+    use vbi_physics::config::BridgeConfig;
+    use vbi_physics::mesh::Mesh;
     let cfg = BridgeConfig {
         n_spans: spans as usize,
         ..BridgeConfig::paper_example2()

@@ -2,7 +2,7 @@
 //! message; the C layer turns them into `fmi2Error` (or `fmi2Fatal`) and logs the message.
 use super::state_machine::FmiState;
 use super::variables::VarType;
-use crate::physics::PhysicsError;
+use vbi_physics::PhysicsError;
 use std::fmt;
 
 /// Everything that can go wrong in an FMI call.

@@ -20,7 +20,7 @@
 use super::error::ModelError;
 use super::state_machine::FmiState;
 use super::values::{Value, Values};
-use crate::physics::State;
+use vbi_physics::State;
 
 /// Magic bytes opening a serialized FMU state.
 pub const MAGIC: &[u8; 8] = b"VBFMUST\0";

@@ -23,7 +23,7 @@ use super::state_machine::FmiState;
 use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
 use super::variables::{Causality, VarType, Vr};
-use crate::physics::{AccelerationInput, Simulation};
+use vbi_physics::{AccelerationInput, Simulation};
 use std::path::PathBuf;
 
 /// Relative tolerance on the communication point in `fmi2DoStep`.

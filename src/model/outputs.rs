@@ -5,7 +5,7 @@
 //! exist (k > nSpans + 1) read 0.
 use super::values::Values;
 use super::variables::Vr;
-use crate::physics::{Kin, Simulation};
+use vbi_physics::{Kin, Simulation};
 
 /// The effective averaged acceleration for the current input: `a0`, or 0 while the vehicle
 /// stands still with `a0 <= 0` (the contract: the speed never goes negative).
@@ -22,7 +22,7 @@ fn sensor_x(values: &Values, k: usize) -> f64 {
     values.real(vr)
 }
 
-fn pier(sim: &Simulation, k: usize) -> Option<crate::physics::PierBaseForces> {
+fn pier(sim: &Simulation, k: usize) -> Option<vbi_physics::PierBaseForces> {
     (k < sim.pier_count()).then(|| sim.pier_base(k))
 }
 
@@ -93,7 +93,7 @@ pub fn output_value(vr: Vr, sim: &Simulation, values: &Values, a0: f64) -> Optio
 mod tests {
     use super::super::variables::{Causality, VARIABLES};
     use super::*;
-    use crate::physics::SimulationConfig;
+    use vbi_physics::SimulationConfig;
 
     #[test]
     fn every_output_is_mapped_and_nothing_else() {

@@ -13,8 +13,8 @@ use super::error::ModelError;
 use super::uri::resolve_resource;
 use super::values::Values;
 use super::variables::Vr;
-use crate::physics::Iso8608;
-use crate::physics::{
+use vbi_physics::Iso8608;
+use vbi_physics::{
     BridgeConfig, NewmarkParams, RoadProfile, Section, SimulationConfig, SolvePath,
     TwoAxleVehicleConfig,
 };

@@ -1,0 +1,143 @@
+//! Wheels crossing a deck end: the road under a wheel changes from rigid ground to the deck
+//! (or back) inside a substep.
+//!
+//! - With `contact_continuous` (the contract's default) the contact spring keeps its force:
+//!   its reference offset takes up the jump of the road displacement at the crossing. With it
+//!   off, the paper's literal switching applies and the spring force jumps.
+//! - Either way the load on the deck steps by ΔF (the spring force now acts on, or leaves,
+//!   the deck end) at a fraction θ of the substep. The trapezoidal rule would spread the step
+//!   as if it happened at mid-step, an O(dt) error in the impulse; starting the substep from
+//!   accelerations raised by `(1 − 2θ)·M⁻¹·ΔF` makes the impulse `(1 − θ)·dt·ΔF` exact. The
+//!   same holds for the wheel when its spring force jumps (literal switching).
+use nalgebra::DMatrix;
+
+use super::contact::shape_at;
+use super::{Simulation, VehicleBlock};
+use crate::assembly::BridgeMatrices;
+use crate::error::PhysicsError;
+use crate::sparse::Cholesky;
+use crate::vehicle::Direction;
+
+/// The inverse mass operators of the bridge (a sparse factor) and of each vehicle (dense).
+#[derive(Debug)]
+pub struct MassInverses {
+    /// Cholesky factor of the bridge's consistent mass matrix.
+    pub bridge: Cholesky,
+    /// Inverse vehicle mass matrices.
+    pub vehicles: Vec<DMatrix<f64>>,
+}
+
+impl MassInverses {
+    /// Factorizes the bridge mass and inverts the vehicle masses.
+    pub fn new(
+        bridge: &BridgeMatrices,
+        vehicles: &[VehicleBlock],
+    ) -> Result<MassInverses, PhysicsError> {
+        let lower: Vec<_> = bridge.mass.lower_entries().collect();
+        let factor = Cholesky::new(bridge.mass.n(), &lower, "bridge mass")?;
+        let vehicles = vehicles
+            .iter()
+            .map(|v| {
+                v.model
+                    .mass
+                    .clone()
+                    .try_inverse()
+                    .ok_or(PhysicsError::NotPositiveDefinite {
+                        matrix: "vehicle mass",
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(MassInverses {
+            bridge: factor,
+            vehicles,
+        })
+    }
+}
+
+impl Simulation {
+    /// Locates every wheel at the end of the substep (the start positions are in
+    /// `work.positions`), handles deck-end crossings and sets the contact shapes and targets.
+    pub(super) fn update_contacts(&mut self) {
+        let deck_length = self.mesh.deck_length();
+        let mut crossed = false;
+        for (c, spec) in self.contacts.iter().enumerate() {
+            let block = &self.vehicles[spec.vehicle];
+            let x_start = self.work.positions[c];
+            let x = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+            let shape = shape_at(&self.mesh, x, spec.direction);
+            let on_deck = shape.is_some();
+            let contact = &mut self.state.contacts[c];
+            if on_deck != contact.on_deck {
+                let end = if x < 0.5 * deck_length {
+                    0.0
+                } else {
+                    deck_length
+                };
+                let end_shape = shape_at(&self.mesh, end, spec.direction).unwrap_or_default();
+                let deck = end_shape.apply(&self.state.bridge.d);
+                // Road displacement under the wheel before and after, and the spring
+                // elongation before, all at the substep start.
+                let (road_before, road_after) = if on_deck { (0.0, deck) } else { (deck, 0.0) };
+                let roughness = match spec.direction {
+                    Direction::Vertical => self.config.roughness.elevation(end),
+                    Direction::Longitudinal => 0.0,
+                };
+                let wheel =
+                    self.state.vehicles[spec.vehicle].dofs.d[spec.vehicle_dof - block.offset];
+                let g_before = wheel - road_before - contact.offset - roughness;
+                if self.config.contact_continuous {
+                    contact.offset += road_before - road_after;
+                }
+                let g_after = wheel - road_after - contact.offset - roughness;
+                contact.on_deck = on_deck;
+                // The fraction of the substep at which the wheel crossed.
+                let theta = if x != x_start {
+                    ((end - x_start) / (x - x_start)).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let weight = 1.0 - 2.0 * theta;
+                // Force on the deck end: k·g − P along the end's shape row, on or off.
+                let force_on_road = |g: f64| spec.k * g - spec.static_force;
+                let delta_deck = if on_deck {
+                    force_on_road(g_after)
+                } else {
+                    -force_on_road(g_before)
+                };
+                end_shape.scatter(weight * delta_deck, &mut self.work.crossing_force);
+                crossed = true;
+                // The wheel's own force −k·g (+P) jumps only with literal switching.
+                let delta_wheel = -spec.k * (g_after - g_before);
+                if delta_wheel != 0.0 {
+                    let inv = &self.masses.vehicles[spec.vehicle];
+                    let col = spec.vehicle_dof - block.offset;
+                    let dofs = &mut self.state.vehicles[spec.vehicle].dofs;
+                    for (i, a) in dofs.a.iter_mut().enumerate() {
+                        *a += inv[(i, col)] * weight * delta_wheel;
+                    }
+                }
+            }
+            self.work.shapes[c] = shape.unwrap_or_default();
+            self.work.targets[c] = contact.offset
+                + match spec.direction {
+                    Direction::Vertical => self.config.roughness.elevation(x),
+                    Direction::Longitudinal => 0.0,
+                };
+        }
+        if crossed {
+            self.masses
+                .bridge
+                .solve_in_place(&mut self.work.crossing_force);
+            for (a, da) in self
+                .state
+                .bridge
+                .a
+                .iter_mut()
+                .zip(&self.work.crossing_force)
+            {
+                *a += da;
+            }
+            self.work.crossing_force.iter_mut().for_each(|f| *f = 0.0);
+        }
+    }
+}

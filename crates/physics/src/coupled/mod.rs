@@ -1,0 +1,479 @@
+//! The finite-element scheme of the paper (section 4): bridge and vehicles solved together
+//! by Newmark's method, with braking and acceleration through relative longitudinal DOFs and
+//! inertia forces `−m·a0` (section 4.4).
+//!
+//! ```
+//! use vbi_physics::{AccelerationInput, Simulation, SimulationConfig};
+//! let mut sim = Simulation::new(SimulationConfig::paper_example2()).unwrap();
+//! // Brake at 5 m/s² for 0.1 s in steps of 10 ms (substeps of dt = 1 ms).
+//! for _ in 0..10 {
+//!     sim.step(0.01, &[AccelerationInput::held(-5.0)]).unwrap();
+//! }
+//! let v = sim.vehicle(0);
+//! assert!((v.motion.v - 29.5).abs() < 1e-12);
+//! assert!(v.r1x > 0.0); // braking pushes the deck forward
+//! ```
+mod contact;
+mod crossing;
+mod dense;
+mod low_rank;
+mod operator;
+mod response;
+
+pub use contact::{shape_at, ContactShape, ContactSpec};
+pub use low_rank::ColumnCache;
+
+use super::assembly::BridgeMatrices;
+use super::config::SimulationConfig;
+use super::damping::{natural_frequencies, Rayleigh};
+use super::error::PhysicsError;
+use super::kinematics::AveragedMotion;
+use super::mesh::Mesh;
+use super::state::{ContactState, Dofs, State, VehicleState};
+use super::vehicle::{two_axle, Direction, TwoAxleDofs, VehicleModel};
+use operator::StepOperator;
+
+/// The averaged acceleration input of one vehicle over a step: `a0(τ) = a0 + slope·τ` for τ
+/// from the start of the step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AccelerationInput {
+    /// a0 at the start of the step (m/s²; negative is braking).
+    pub a0: f64,
+    /// da0/dt over the step (m/s³); 0 holds a0.
+    pub slope: f64,
+}
+
+impl AccelerationInput {
+    /// a0 held over the step.
+    pub fn held(a0: f64) -> Self {
+        AccelerationInput { a0, slope: 0.0 }
+    }
+}
+
+/// Solver counters, for tests and diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Counters {
+    /// Numeric factorizations of an effective matrix (bridge or coupled).
+    pub numeric_factorizations: u64,
+    /// Solves with a bridge factor for new columns of its inverse (low-rank path).
+    pub column_solves: u64,
+    /// Newmark steps.
+    pub steps: u64,
+}
+
+/// One vehicle of the simulation: its model, its named DOFs, and where its DOFs start in the
+/// global vehicle DOF vector.
+#[derive(Debug, Clone)]
+pub struct VehicleBlock {
+    /// The assembled vehicle.
+    pub model: VehicleModel,
+    /// Named DOFs of the two-axle vehicle.
+    pub dofs: TwoAxleDofs,
+    /// Index of its first DOF in the global vehicle DOF vector.
+    pub offset: usize,
+}
+
+/// Preallocated per-step vectors.
+#[derive(Debug, Clone)]
+struct Workspace {
+    shapes: Vec<ContactShape>,
+    targets: Vec<f64>,
+    /// Wheel positions at the start of the substep.
+    positions: Vec<f64>,
+    /// The bridge load change of the deck-end crossings in a substep.
+    crossing_force: Vec<f64>,
+    rhs_bridge: Vec<f64>,
+    rhs_vehicle: Vec<f64>,
+    predictor_mass: Vec<f64>,
+    predictor_damping: Vec<f64>,
+}
+
+/// A running simulation of the finite-element scheme.
+#[derive(Debug)]
+pub struct Simulation {
+    config: SimulationConfig,
+    mesh: Mesh,
+    bridge: BridgeMatrices,
+    rayleigh: Rayleigh,
+    vehicles: Vec<VehicleBlock>,
+    contacts: Vec<ContactSpec>,
+    operator: StepOperator,
+    /// An operator for a substep length other than dt (uneven communication steps).
+    other_operator: Option<StepOperator>,
+    work: Workspace,
+    /// Factor of the bridge mass matrix and inverse vehicle mass matrices, for consistent
+    /// accelerations at t = 0 and at deck-end crossings.
+    masses: crossing::MassInverses,
+    state: State,
+    initial: State,
+    counters: Counters,
+}
+
+/// Relative tolerance under which a substep counts as equal to dt.
+const SAME_STEP: f64 = 1e-12;
+
+impl Simulation {
+    /// Builds the mesh, the matrices, the vehicles and the factorization for `config.dt`.
+    pub fn new(config: SimulationConfig) -> Result<Simulation, PhysicsError> {
+        config.validate()?;
+        let mesh = Mesh::viaduct(&config.bridge);
+        Self::with_mesh(config, mesh)
+    }
+
+    /// Like [`Simulation::new`], on a mesh of the caller's (for verification beams); the
+    /// bridge parameters of `config` other than the damping ratio are then not used.
+    pub fn with_mesh(config: SimulationConfig, mesh: Mesh) -> Result<Simulation, PhysicsError> {
+        config.validate()?;
+        let bridge = BridgeMatrices::assemble(&mesh);
+        let rayleigh = if config.bridge.damping_ratio > 0.0 {
+            let omega = natural_frequencies(&bridge, 2)?;
+            Rayleigh::from_two_frequencies(config.bridge.damping_ratio, omega[0], omega[1])
+        } else {
+            Rayleigh::default()
+        };
+        let mut vehicles = Vec::with_capacity(config.vehicles.len());
+        let mut contacts = Vec::new();
+        let mut offset = 0;
+        for (index, params) in config.vehicles.iter().enumerate() {
+            let (model, dofs) = two_axle(params);
+            let loads = model.static_wheel_loads(config.g);
+            for (wheel, load) in model.wheels.iter().zip(loads) {
+                for (direction, k, dof, p) in [
+                    (
+                        Direction::Vertical,
+                        wheel.k_vertical,
+                        wheel.node.dofs[1],
+                        load,
+                    ),
+                    (
+                        Direction::Longitudinal,
+                        wheel.k_longitudinal,
+                        wheel.node.dofs[0],
+                        0.0,
+                    ),
+                ] {
+                    contacts.push(ContactSpec {
+                        vehicle: index,
+                        wheel_offset: wheel.offset,
+                        direction,
+                        k,
+                        static_force: p,
+                        vehicle_dof: offset + dof,
+                    });
+                }
+            }
+            let n = model.n_dofs();
+            vehicles.push(VehicleBlock {
+                model,
+                dofs,
+                offset,
+            });
+            offset += n;
+        }
+        let mut counters = Counters::default();
+        let operator = StepOperator::new(
+            &config,
+            &bridge,
+            rayleigh,
+            &vehicles,
+            &contacts,
+            config.dt,
+            &mut counters,
+        )?;
+        let n_b = mesh.n_free;
+        let m = contacts.len();
+        let work = Workspace {
+            shapes: vec![ContactShape::default(); m],
+            targets: vec![0.0; m],
+            positions: vec![0.0; m],
+            crossing_force: vec![0.0; n_b],
+            rhs_bridge: vec![0.0; n_b],
+            rhs_vehicle: vec![0.0; offset],
+            predictor_mass: vec![0.0; n_b.max(offset)],
+            predictor_damping: vec![0.0; n_b.max(offset)],
+        };
+        let mut initial = State {
+            time: 0.0,
+            steps: 0,
+            bridge: Dofs::zeros(n_b),
+            vehicles: vehicles
+                .iter()
+                .zip(&config.vehicles)
+                .map(|(b, p)| VehicleState {
+                    motion: AveragedMotion {
+                        x: p.x0,
+                        v: p.v0,
+                        a: 0.0,
+                    },
+                    dofs: Dofs::zeros(b.model.n_dofs()),
+                })
+                .collect(),
+            contacts: contacts
+                .iter()
+                .map(|c| {
+                    let x = config.vehicles[c.vehicle].x0 - c.wheel_offset;
+                    ContactState {
+                        on_deck: mesh.locate_on_deck(x).is_some(),
+                        offset: 0.0,
+                        force: c.static_force,
+                    }
+                })
+                .collect(),
+        };
+        let mut masses = crossing::MassInverses::new(&bridge, &vehicles)?;
+        initial.bridge.a = initial_bridge_acceleration(&mesh, &contacts, &initial, &mut masses);
+        Ok(Simulation {
+            config,
+            mesh,
+            bridge,
+            rayleigh,
+            vehicles,
+            contacts,
+            operator,
+            other_operator: None,
+            work,
+            masses,
+            state: initial.clone(),
+            initial,
+            counters,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SimulationConfig {
+        &self.config
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The bridge's stiffness and mass matrices.
+    pub fn bridge_matrices(&self) -> &BridgeMatrices {
+        &self.bridge
+    }
+
+    /// The Rayleigh coefficients in use.
+    pub fn rayleigh(&self) -> Rayleigh {
+        self.rayleigh
+    }
+
+    /// The vehicles.
+    pub fn vehicles(&self) -> &[VehicleBlock] {
+        &self.vehicles
+    }
+
+    /// The contact springs, per vehicle, per wheel, vertical then longitudinal.
+    pub fn contacts(&self) -> &[ContactSpec] {
+        &self.contacts
+    }
+
+    /// Simulation time (s).
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// The whole time-stepping state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Restores a state taken from this simulation (or one with the same model), exactly.
+    pub fn restore(&mut self, state: &State) -> Result<(), PhysicsError> {
+        let check = |what, expected: usize, found: usize| {
+            if expected == found {
+                Ok(())
+            } else {
+                Err(PhysicsError::StateMismatch {
+                    what,
+                    expected,
+                    found,
+                })
+            }
+        };
+        check("bridge DOFs", self.initial.bridge.len(), state.bridge.len())?;
+        check(
+            "bridge velocities",
+            self.initial.bridge.len(),
+            state.bridge.v.len(),
+        )?;
+        check(
+            "bridge accelerations",
+            self.initial.bridge.len(),
+            state.bridge.a.len(),
+        )?;
+        check(
+            "vehicles",
+            self.initial.vehicles.len(),
+            state.vehicles.len(),
+        )?;
+        for (a, b) in self.initial.vehicles.iter().zip(&state.vehicles) {
+            check("vehicle DOFs", a.dofs.len(), b.dofs.len())?;
+            check("vehicle velocities", a.dofs.len(), b.dofs.v.len())?;
+            check("vehicle accelerations", a.dofs.len(), b.dofs.a.len())?;
+        }
+        check(
+            "contacts",
+            self.initial.contacts.len(),
+            state.contacts.len(),
+        )?;
+        if !state.is_finite() {
+            return Err(PhysicsError::CorruptState {
+                reason: "the state holds non-finite numbers".into(),
+            });
+        }
+        self.state.clone_from(state);
+        Ok(())
+    }
+
+    /// Back to the initial state at t = 0 (factorizations are kept).
+    pub fn reset(&mut self) {
+        self.state.clone_from(&self.initial);
+    }
+
+    /// Solver counters.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// Deck length (m).
+    pub fn deck_length(&self) -> f64 {
+        self.mesh.deck_length()
+    }
+
+    /// Number of piers.
+    pub fn pier_count(&self) -> usize {
+        self.mesh.piers.len()
+    }
+
+    /// Advances by `h` with one input per vehicle, in substeps of at most dt, landing exactly
+    /// on t + h. A step shorter than 1e-9·dt only advances the clock (a Newmark step that short
+    /// would lose all precision in the accelerations).
+    pub fn step(&mut self, h: f64, inputs: &[AccelerationInput]) -> Result<(), PhysicsError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(PhysicsError::BadInput {
+                name: "step size",
+                value: h,
+            });
+        }
+        if inputs.len() != self.vehicles.len() {
+            return Err(PhysicsError::StateMismatch {
+                what: "acceleration inputs",
+                expected: self.vehicles.len(),
+                found: inputs.len(),
+            });
+        }
+        for input in inputs {
+            for value in [input.a0, input.slope] {
+                if !value.is_finite() {
+                    return Err(PhysicsError::BadInput { name: "a0", value });
+                }
+            }
+        }
+        let t_end = self.state.time + h;
+        let dt = self.config.dt;
+        if h < 1e-9 * dt {
+            self.state.time = t_end;
+            return Ok(());
+        }
+        let n = ((h / dt) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let sub = h / n as f64;
+        let use_main = (sub - dt).abs() <= SAME_STEP * dt;
+        if !use_main && self.other_operator.as_ref().is_none_or(|o| o.dt() != sub) {
+            let op = StepOperator::new(
+                &self.config,
+                &self.bridge,
+                self.rayleigh,
+                &self.vehicles,
+                &self.contacts,
+                sub,
+                &mut self.counters,
+            )?;
+            self.other_operator = Some(op);
+        }
+        for i in 0..n {
+            let tau = i as f64 * sub;
+            self.substep(use_main, sub, tau, inputs)?;
+        }
+        self.state.time = t_end;
+        Ok(())
+    }
+
+    fn substep(
+        &mut self,
+        use_main: bool,
+        sub: f64,
+        tau: f64,
+        inputs: &[AccelerationInput],
+    ) -> Result<(), PhysicsError> {
+        for (c, spec) in self.contacts.iter().enumerate() {
+            self.work.positions[c] = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+        }
+        for ((v, block), input) in self
+            .state
+            .vehicles
+            .iter_mut()
+            .zip(&self.vehicles)
+            .zip(inputs)
+        {
+            let a0 = input.a0 + input.slope * tau;
+            // A step change of a0 changes the inertia load −M·1_x·a0 at once; the absolute
+            // accelerations stay continuous, so the relative longitudinal ones jump by −Δa0
+            // (M⁻¹·ΔF = −1_x·Δa0 for any mass matrix). Without this, Newmark would start the
+            // step from accelerations in equilibrium with the old a0: a first-order error.
+            let stopped = v.motion.v <= 0.0 && (a0 < 0.0 || (a0 == 0.0 && input.slope <= 0.0));
+            let a_start = if stopped { 0.0 } else { a0 };
+            let jump = a_start - v.motion.a;
+            if jump != 0.0 {
+                for (a, r) in v.dofs.a.iter_mut().zip(&block.model.longitudinal) {
+                    *a -= r * jump;
+                }
+            }
+            // The averaged motion to the end of the substep, exactly.
+            v.motion.advance(a0, input.slope, sub);
+        }
+        self.update_contacts();
+        let operator = match (use_main, self.other_operator.as_mut()) {
+            (false, Some(op)) => op,
+            _ => &mut self.operator,
+        };
+        let time = self.state.time + tau + sub;
+        operator
+            .solve_step(
+                &self.bridge,
+                self.rayleigh,
+                &self.vehicles,
+                &self.contacts,
+                &mut self.state,
+                &mut self.work,
+                &mut self.counters,
+            )
+            .map_err(|_| PhysicsError::NonFinite { time })?;
+        self.state.steps += 1;
+        self.counters.steps += 1;
+        Ok(())
+    }
+}
+
+/// The bridge accelerations at t = 0 in equilibrium with the static axle loads of the wheels
+/// that stand on the deck then, `M·a = −Σ P·Nᵀ` (the bridge is at rest, unloaded, and the
+/// vehicle in its static state, so nothing else acts).
+fn initial_bridge_acceleration(
+    mesh: &Mesh,
+    contacts: &[ContactSpec],
+    initial: &State,
+    masses: &mut crossing::MassInverses,
+) -> Vec<f64> {
+    let mut force = vec![0.0; mesh.n_free];
+    for spec in contacts {
+        let x = initial.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+        if let Some(shape) = shape_at(mesh, x, spec.direction) {
+            shape.scatter(-spec.static_force, &mut force);
+        }
+    }
+    if force.iter().any(|f| *f != 0.0) {
+        masses.bridge.solve_in_place(&mut force);
+    }
+    force
+}

@@ -1,0 +1,354 @@
+//! One Newmark step of the coupled system for a given step length: the right-hand side, the
+//! linear solve (low-rank or monolithic), and the update of velocities, accelerations and
+//! contact forces.
+use nalgebra::DMatrix;
+
+use super::contact::ContactSpec;
+use super::low_rank::{contact_coupling, correct_bridge, ColumnCache, ContactWork};
+use super::{Counters, VehicleBlock, Workspace};
+use crate::assembly::BridgeMatrices;
+use crate::config::{SimulationConfig, SolvePath};
+use crate::damping::Rayleigh;
+use crate::newmark::NewmarkCoefficients;
+use crate::sparse::Cholesky;
+use crate::state::{Dofs, State};
+use crate::vehicle::Direction;
+
+/// A singular or non-finite linear system in a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SingularStep;
+
+/// Everything that is constant for one step length.
+#[derive(Debug)]
+pub struct StepOperator {
+    coefficients: NewmarkCoefficients,
+    /// Per vehicle: its effective matrix `K_v + K_contact + c_m·M_v + c_c·C_v`.
+    vehicle_effective: Vec<DMatrix<f64>>,
+    path: PathData,
+    /// Scratch for the vehicle solve.
+    vehicle_solution: Vec<f64>,
+}
+
+/// The factor-once path's constant data.
+#[derive(Debug)]
+struct LowRankData {
+    factor: Cholesky,
+    cache: ColumnCache,
+    vehicle_inverse: Vec<DMatrix<f64>>,
+    coupling: Vec<f64>,
+    /// Per contact, the range of the contacts of its vehicle.
+    blocks: Vec<(usize, usize)>,
+    work: ContactWork,
+}
+
+#[derive(Debug)]
+enum PathData {
+    LowRank(Box<LowRankData>),
+    Monolithic {
+        bridge_lower: Vec<(usize, usize, f64)>,
+    },
+}
+
+impl StepOperator {
+    /// Factorizes (low-rank path) or prepares (monolithic path) the system for step `dt`.
+    pub fn new(
+        config: &SimulationConfig,
+        bridge: &BridgeMatrices,
+        rayleigh: Rayleigh,
+        vehicles: &[VehicleBlock],
+        contacts: &[ContactSpec],
+        dt: f64,
+        counters: &mut Counters,
+    ) -> Result<StepOperator, crate::PhysicsError> {
+        let coefficients = config.newmark.coefficients(dt);
+        let k_scale = 1.0 + coefficients.damping * rayleigh.stiffness;
+        let m_scale = coefficients.mass + coefficients.damping * rayleigh.mass;
+        let bridge_lower = bridge.combined_lower(k_scale, m_scale);
+        let vehicle_effective: Vec<DMatrix<f64>> = vehicles
+            .iter()
+            .map(|v| {
+                v.model.stiffness_on_ground()
+                    + &v.model.mass * coefficients.mass
+                    + &v.model.damping * coefficients.damping
+            })
+            .collect();
+        let n_v: usize = vehicles.iter().map(|v| v.model.n_dofs()).sum();
+        let path = match config.solve_path {
+            SolvePath::LowRank => {
+                let n_b = bridge.stiffness.n();
+                let factor = Cholesky::new(n_b, &bridge_lower, "bridge effective")?;
+                counters.numeric_factorizations += 1;
+                let vehicle_inverse = vehicle_effective
+                    .iter()
+                    .map(|a| {
+                        a.clone().cholesky().map(|c| c.inverse()).ok_or(
+                            crate::PhysicsError::NotPositiveDefinite {
+                                matrix: "vehicle effective",
+                            },
+                        )
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
+                let coupling = contact_coupling(contacts, &vehicle_inverse, &offsets);
+                let wheels = contacts.len() / 2;
+                PathData::LowRank(Box::new(LowRankData {
+                    factor,
+                    cache: ColumnCache::new(n_b, (12 * wheels).min(n_b).max(1)),
+                    vehicle_inverse,
+                    coupling,
+                    blocks: contacts
+                        .iter()
+                        .map(|c| {
+                            let start = contacts
+                                .iter()
+                                .position(|d| d.vehicle == c.vehicle)
+                                .unwrap_or(0);
+                            let len = contacts.iter().filter(|d| d.vehicle == c.vehicle).count();
+                            (start, start + len)
+                        })
+                        .collect(),
+                    work: ContactWork::new(contacts.len()),
+                }))
+            }
+            SolvePath::Monolithic => PathData::Monolithic { bridge_lower },
+        };
+        Ok(StepOperator {
+            coefficients,
+            vehicle_effective,
+            path,
+            vehicle_solution: vec![0.0; n_v],
+        })
+    }
+
+    /// The step length this operator is for.
+    pub fn dt(&self) -> f64 {
+        self.coefficients.dt
+    }
+
+    /// Advances the state by one step; the averaged motion and the contact shapes and targets
+    /// in `work` are already those of the step's end.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_step(
+        &mut self,
+        bridge: &BridgeMatrices,
+        rayleigh: Rayleigh,
+        vehicles: &[VehicleBlock],
+        contacts: &[ContactSpec],
+        state: &mut State,
+        work: &mut Workspace,
+        counters: &mut Counters,
+    ) -> Result<(), SingularStep> {
+        let co = self.coefficients;
+        bridge_rhs(&co, bridge, rayleigh, &state.bridge, work);
+        vehicle_rhs(&co, vehicles, state, work);
+        for (c, spec) in contacts.iter().enumerate() {
+            // The contact target t and static load P reach the road as −(k·t + P)·Nᵀ and the
+            // wheel as +k·t (see `contact`).
+            let t = work.targets[c];
+            work.shapes[c].scatter(-(spec.k * t + spec.static_force), &mut work.rhs_bridge);
+            work.rhs_vehicle[spec.vehicle_dof] += spec.k * t;
+        }
+        match &mut self.path {
+            PathData::LowRank(data) => {
+                let LowRankData {
+                    factor,
+                    cache,
+                    vehicle_inverse,
+                    coupling,
+                    blocks,
+                    work: cw,
+                } = &mut **data;
+                cache.next_step();
+                for shape in &work.shapes {
+                    for (dof, _) in shape.entries() {
+                        counters.column_solves += cache.ensure(dof, factor);
+                    }
+                }
+                factor.solve_in_place(&mut work.rhs_bridge);
+                // z = A_v⁻¹ f_v per vehicle, and b = K Eᵀ z.
+                for (v, inv) in vehicles.iter().zip(vehicle_inverse.iter()) {
+                    dense_mul(
+                        inv,
+                        &work.rhs_vehicle[v.offset..],
+                        &mut self.vehicle_solution[v.offset..],
+                    );
+                }
+                for (c, spec) in contacts.iter().enumerate() {
+                    cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
+                }
+                if !correct_bridge(
+                    &work.shapes,
+                    coupling,
+                    blocks,
+                    cache,
+                    &mut work.rhs_bridge,
+                    cw,
+                ) {
+                    return Err(SingularStep);
+                }
+                // x_v = z + A_v⁻¹ E K y.
+                for (c, spec) in contacts.iter().enumerate() {
+                    let v = &vehicles[spec.vehicle];
+                    let inv = &vehicle_inverse[spec.vehicle];
+                    let col = spec.vehicle_dof - v.offset;
+                    let s = spec.k * cw.y[c];
+                    for i in 0..inv.nrows() {
+                        self.vehicle_solution[v.offset + i] += inv[(i, col)] * s;
+                    }
+                }
+                work.rhs_vehicle.copy_from_slice(&self.vehicle_solution);
+            }
+            PathData::Monolithic { bridge_lower } => {
+                monolithic_solve(
+                    bridge_lower,
+                    &self.vehicle_effective,
+                    vehicles,
+                    contacts,
+                    work,
+                )?;
+                counters.numeric_factorizations += 1;
+            }
+        }
+        // Newmark update of velocities and accelerations.
+        let mut sum = newmark_update(&co, &mut state.bridge, &work.rhs_bridge);
+        for (v, vs) in vehicles.iter().zip(state.vehicles.iter_mut()) {
+            let n = v.model.n_dofs();
+            sum += newmark_update(&co, &mut vs.dofs, &work.rhs_vehicle[v.offset..v.offset + n]);
+        }
+        // Contact forces from the new displacements.
+        for (c, spec) in contacts.iter().enumerate() {
+            let v = &vehicles[spec.vehicle];
+            let wheel = state.vehicles[spec.vehicle].dofs.d[spec.vehicle_dof - v.offset];
+            let elongation = wheel - work.shapes[c].apply(&state.bridge.d) - work.targets[c];
+            state.contacts[c].force = match spec.direction {
+                Direction::Vertical => spec.static_force - spec.k * elongation,
+                Direction::Longitudinal => spec.k * elongation,
+            };
+        }
+        if !sum.is_finite() {
+            return Err(SingularStep);
+        }
+        Ok(())
+    }
+}
+
+/// `f_b = M·(p_m + a·p_c) + b·K·p_c` with the Newmark predictors p of the bridge.
+fn bridge_rhs(
+    co: &NewmarkCoefficients,
+    bridge: &BridgeMatrices,
+    rayleigh: Rayleigh,
+    dofs: &Dofs,
+    work: &mut Workspace,
+) {
+    let n = dofs.len();
+    let (pm, pc) = (
+        &mut work.predictor_mass[..n],
+        &mut work.predictor_damping[..n],
+    );
+    for i in 0..n {
+        let (d, v, a) = (dofs.d[i], dofs.v[i], dofs.a[i]);
+        pc[i] = co.damping_predictor(d, v, a);
+        pm[i] = co.mass_predictor(d, v, a) + rayleigh.mass * pc[i];
+    }
+    work.rhs_bridge.iter_mut().for_each(|x| *x = 0.0);
+    bridge.mass.mul_add(1.0, pm, &mut work.rhs_bridge);
+    if rayleigh.stiffness != 0.0 {
+        bridge
+            .stiffness
+            .mul_add(rayleigh.stiffness, pc, &mut work.rhs_bridge);
+    }
+}
+
+/// `f_v = M_v·p_m + C_v·p_c − M_v·1_x·a0` per vehicle (inertia of the averaged motion).
+fn vehicle_rhs(
+    co: &NewmarkCoefficients,
+    vehicles: &[VehicleBlock],
+    state: &State,
+    work: &mut Workspace,
+) {
+    for (v, vs) in vehicles.iter().zip(&state.vehicles) {
+        let n = v.model.n_dofs();
+        let a0 = vs.motion.a;
+        let (pm, pc) = (
+            &mut work.predictor_mass[..n],
+            &mut work.predictor_damping[..n],
+        );
+        for j in 0..n {
+            let (d, vel, acc) = (vs.dofs.d[j], vs.dofs.v[j], vs.dofs.a[j]);
+            pm[j] = co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0;
+            pc[j] = co.damping_predictor(d, vel, acc);
+        }
+        // Column-major walk over the (small, dense) vehicle matrices.
+        let out = &mut work.rhs_vehicle[v.offset..v.offset + n];
+        out.iter_mut().for_each(|f| *f = 0.0);
+        for j in 0..n {
+            let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
+            for i in 0..n {
+                out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
+            }
+        }
+    }
+}
+
+fn dense_mul(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
+    let n = a.nrows();
+    for i in 0..n {
+        y[i] = (0..n).map(|j| a[(i, j)] * x[j]).sum();
+    }
+}
+
+/// Updates displacements, velocities and accelerations; returns the sum of the new
+/// accelerations, which is finite exactly when they all are (NaN and ±Inf propagate).
+fn newmark_update(co: &NewmarkCoefficients, dofs: &mut Dofs, d_new: &[f64]) -> f64 {
+    let Dofs { d, v, a } = dofs;
+    let mut sum = 0.0;
+    for (((d, v), a), &d1) in d.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(d_new) {
+        let (v1, a1) = co.update(*d, *v, *a, d1);
+        (*d, *v, *a) = (d1, v1, a1);
+        sum += a1;
+    }
+    sum
+}
+
+/// Assembles the whole coupled effective matrix (bridge, contacts, vehicles), factorizes it
+/// and solves: the paper's approach, kept as the test oracle.
+fn monolithic_solve(
+    bridge_lower: &[(usize, usize, f64)],
+    vehicle_effective: &[DMatrix<f64>],
+    vehicles: &[VehicleBlock],
+    contacts: &[ContactSpec],
+    work: &mut Workspace,
+) -> Result<(), SingularStep> {
+    let n_b = work.rhs_bridge.len();
+    let n = n_b + work.rhs_vehicle.len();
+    let mut entries = bridge_lower.to_vec();
+    for (c, spec) in contacts.iter().enumerate() {
+        let shape = &work.shapes[c];
+        for (i, wi) in shape.entries() {
+            for (j, wj) in shape.entries() {
+                if i >= j {
+                    entries.push((i, j, spec.k * wi * wj));
+                }
+            }
+            entries.push((n_b + spec.vehicle_dof, i, -spec.k * wi));
+        }
+    }
+    for (v, a) in vehicles.iter().zip(vehicle_effective) {
+        for j in 0..a.ncols() {
+            for i in j..a.nrows() {
+                entries.push((n_b + v.offset + i, n_b + v.offset + j, a[(i, j)]));
+            }
+        }
+    }
+    let mut factor = Cholesky::new(n, &entries, "coupled effective").map_err(|_| SingularStep)?;
+    let mut x: Vec<f64> = work
+        .rhs_bridge
+        .iter()
+        .chain(&work.rhs_vehicle)
+        .copied()
+        .collect();
+    factor.solve_in_place(&mut x);
+    work.rhs_bridge.copy_from_slice(&x[..n_b]);
+    work.rhs_vehicle.copy_from_slice(&x[n_b..]);
+    Ok(())
+}

@@ -1,0 +1,76 @@
+//! A Newmark step on the production (low-rank) path allocates nothing: the factorization,
+//! the column cache and every scratch vector are built once at construction. Checked with a
+//! counting global allocator over a run in which the wheels enter the deck, cross many
+//! elements (new columns of the inverse), brake, and one wheel leaves the deck.
+//!
+//! Only the test's own thread counts: an allocation on another thread (libtest's main thread,
+//! say) could land inside the counted window; seen once in a CI run, 4 allocations in a run
+//! that took 0.13 s instead of the usual 0.01 s. The solver runs on the calling thread (faer
+//! without parallelism), so nothing of the step is missed.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use vbi_physics::{AccelerationInput, Simulation, SimulationConfig};
+
+struct Counting;
+
+thread_local! {
+    /// Whether allocations on this thread are counted (const-initialized: reading it never
+    /// allocates, and it has no destructor).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+fn counting() -> bool {
+    COUNTING.try_with(Cell::get).unwrap_or(false)
+}
+
+// SAFETY: delegates to the system allocator; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if counting() {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if counting() {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn steps_do_not_allocate() {
+    let mut config = SimulationConfig::paper_example2();
+    config.vehicles[0].v0 = 40.0;
+    config.vehicles[0].x0 = -5.0; // enters the deck during the run
+    let mut sim = Simulation::new(config).unwrap();
+    let braking = [AccelerationInput::held(-2.0)];
+    sim.step(1e-3, &braking).unwrap(); // first step outside the count
+    COUNTING.with(|c| c.set(true));
+    for _ in 0..3500 {
+        sim.step(1e-3, &braking).unwrap();
+    }
+    COUNTING.with(|c| c.set(false));
+    let n = ALLOCATIONS.load(Ordering::SeqCst);
+    let v = sim.vehicle(0);
+    assert!(
+        v.motion.d > 120.0,
+        "the front wheel should have left the deck: x = {}",
+        v.motion.d
+    );
+    assert!(sim.counters().column_solves > 20);
+    assert_eq!(n, 0, "{n} allocations in 3500 steps");
+}

@@ -1,0 +1,70 @@
+//! The low-rank (factorize-once) path against the monolithic oracle that assembles and
+//! factorizes the whole coupled matrix every step, and the factorization counter.
+use vbi_physics::{
+    AccelerationInput, Simulation, SimulationConfig, SolvePath, TwoAxleVehicleConfig,
+};
+
+fn run(config: SimulationConfig, steps: usize, a0: f64) -> (Simulation, Vec<Vec<f64>>) {
+    let mut sim = Simulation::new(config).unwrap();
+    let mut history = Vec::new();
+    let inputs = vec![AccelerationInput::held(a0); sim.vehicles().len()];
+    for _ in 0..steps {
+        sim.step(1e-3, &inputs).unwrap();
+        let mut row = sim.state().bridge.d.clone();
+        for v in &sim.state().vehicles {
+            row.extend_from_slice(&v.dofs.d);
+        }
+        row.extend(sim.state().contacts.iter().map(|c| c.force));
+        history.push(row);
+    }
+    (sim, history)
+}
+
+fn max_relative_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    // Per channel: the largest difference over the run relative to the channel's peak.
+    let channels = a[0].len();
+    (0..channels)
+        .map(|c| {
+            let peak = a.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+            let diff = a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| (x[c] - y[c]).abs())
+                .fold(0.0, f64::max);
+            if peak > 0.0 {
+                diff / peak
+            } else {
+                diff
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn low_rank_and_monolithic_paths_agree_on_ex2_braking() {
+    let mut config = SimulationConfig::paper_example2();
+    config.vehicles[0].v0 = 40.0;
+    let (fast, a) = run(config.clone(), 1500, -5.0);
+    config.solve_path = SolvePath::Monolithic;
+    let (_, b) = run(config, 1500, -5.0);
+    let diff = max_relative_difference(&a, &b);
+    assert!(diff < 1e-10, "max per-channel relative difference {diff:e}");
+    // One factorization for the whole fixed-dt run; columns only as wheels reach new nodes.
+    assert_eq!(fast.counters().numeric_factorizations, 1);
+    assert!(fast.counters().column_solves < 200, "{:?}", fast.counters());
+}
+
+#[test]
+fn two_vehicles_agree_on_both_paths() {
+    let mut config = SimulationConfig::paper_example2();
+    let mut second = TwoAxleVehicleConfig::paper();
+    second.x0 = -30.0;
+    second.v0 = 25.0;
+    config.vehicles.push(second);
+    let (fast, a) = run(config.clone(), 1200, 2.0);
+    config.solve_path = SolvePath::Monolithic;
+    let (_, b) = run(config, 1200, 2.0);
+    let diff = max_relative_difference(&a, &b);
+    assert!(diff < 1e-10, "max per-channel relative difference {diff:e}");
+    assert_eq!(fast.counters().numeric_factorizations, 1);
+}

@@ -1,0 +1,100 @@
+//! Runs one of the paper's validation cases with the Rust core directly (no FMI) and writes
+//! every contract output as CSV, for comparison with the FMU and for quick studies.
+//!
+//! ```text
+//! vbi_run --case ex2-3 [--dt 1e-3] [--interval 1e-3] [--out FILE.csv] [--monolithic]
+//! ```
+//! Cases: ex1-1, ex1-2, ex2-1, ex2-2, ex2-3 (the contract's section "validation cases").
+use std::io::Write;
+
+use vbi_validation::cases::{channels, PaperCase, CHANNELS};
+use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath};
+
+fn main() {
+    if let Err(message) = run() {
+        eprintln!("vbi_run: {message}");
+        std::process::exit(2);
+    }
+}
+
+fn run() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut case = PaperCase::Ex2Case3;
+    let mut dt = 1e-3;
+    let mut interval = 1e-3;
+    let mut out: Option<String> = None;
+    let mut path = SolvePath::LowRank;
+    let mut i = 0;
+    while i < args.len() {
+        let value = |i: usize| {
+            args.get(i + 1)
+                .cloned()
+                .ok_or(format!("{} needs a value", args[i]))
+        };
+        match args[i].as_str() {
+            "--case" => {
+                case = PaperCase::from_name(&value(i)?)
+                    .ok_or("unknown case (ex1-1, ex1-2, ex2-1, ex2-2, ex2-3)")?;
+                i += 1;
+            }
+            "--dt" => {
+                dt = value(i)?.parse().map_err(|e| format!("--dt: {e}"))?;
+                i += 1;
+            }
+            "--interval" => {
+                interval = value(i)?.parse().map_err(|e| format!("--interval: {e}"))?;
+                i += 1;
+            }
+            "--out" => {
+                out = Some(value(i)?);
+                i += 1;
+            }
+            "--monolithic" => path = SolvePath::Monolithic,
+            other => return Err(format!("unknown argument {other}")),
+        }
+        i += 1;
+    }
+    let mut config: SimulationConfig = case.config();
+    config.dt = dt;
+    config.solve_path = path;
+    let sensors = case.sensors();
+    let mut sim = Simulation::new(config).map_err(|e| e.to_string())?;
+    let mut text = String::from("time");
+    for name in CHANNELS
+        .iter()
+        .map(|c| c.to_string())
+        .chain(sensor_names(sensors.len()))
+    {
+        text.push(',');
+        text.push_str(&name);
+    }
+    text.push('\n');
+    let t_end = case.end_time();
+    let n = (t_end / interval).round() as usize;
+    let row = |sim: &Simulation, text: &mut String| {
+        let values = channels(sim, &sensors);
+        text.push_str(&format!("{:.17e}", sim.time()));
+        for v in values {
+            text.push_str(&format!(",{v:.17e}"));
+        }
+        text.push('\n');
+    };
+    row(&sim, &mut text);
+    for _ in 0..n {
+        let a0 = case.acceleration_at(sim.time());
+        sim.step(interval, &[AccelerationInput::held(a0)])
+            .map_err(|e| e.to_string())?;
+        row(&sim, &mut text);
+    }
+    match out {
+        Some(path) => std::fs::write(&path, text).map_err(|e| format!("{path}: {e}"))?,
+        None => std::io::stdout()
+            .write_all(text.as_bytes())
+            .map_err(|e| e.to_string())?,
+    }
+    Ok(())
+}
+
+fn sensor_names(n: usize) -> impl Iterator<Item = String> {
+    (1..=n).flat_map(|k| [format!("sensor[{k}].w"), format!("sensor[{k}].u")])
+}

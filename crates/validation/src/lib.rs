@@ -1,0 +1,20 @@
+//! # vbi-validation — the independent checks of `vbi-physics`
+//!
+//! Not part of the FMU: no product crate depends on this one. It holds
+//!
+//! - [`cases`]: the paper's five validation cases (section 5);
+//! - [`semi_analytical`]: the paper's semi-theoretical scheme (sections 2–3), written from the
+//!   paper's equations with its own vehicle integrator and contact logic. It shares the bridge
+//!   mesh, matrices, Hermite shapes and Cholesky factorization with the code under test, so it
+//!   checks the vehicle, the contact and the braking terms independently but **not** the bridge
+//!   assembly: every validation path also checks the bridge against closed forms (the Fryba
+//!   series, the statics tests) and against `tests/python/reference_fe.py`, which assembles its
+//!   own matrices;
+//! - [`study`]: running a case with both schemes and comparing them channel by channel;
+//! - the binaries `validation_study` (docs/validation.md) and `vbi_run` (a case to CSV).
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+pub mod cases;
+pub mod semi_analytical;
+pub mod study;
