@@ -7,11 +7,11 @@ bash scripts/install_system_deps.sh  # libtbb12 (+ unzip) for ecospy, only when 
 echo "== cargo fmt --check"
 cargo fmt --check
 cargo fmt --check --manifest-path fuzz/Cargo.toml
-echo "== cargo clippy --all-targets -- -D warnings"
-cargo clippy --all-targets -- -D warnings
+echo "== cargo clippy --workspace --all-targets -- -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
 cargo clippy --manifest-path fuzz/Cargo.toml --all-targets -- -D warnings
-echo "== cargo test --release"
-cargo test --release
+echo "== cargo test --release --workspace"
+cargo test --release --workspace
 echo "== build the FMU"
 python3 scripts/build_fmu.py
 echo "== leak check of the shared library under valgrind"

@@ -28,11 +28,6 @@ impl Rayleigh {
             stiffness: 2.0 * zeta / (omega1 + omega2),
         }
     }
-
-    /// True when C = 0.
-    pub fn is_zero(&self) -> bool {
-        self.mass == 0.0 && self.stiffness == 0.0
-    }
 }
 
 /// The `count` lowest natural circular frequencies ω (rad/s) of the bridge, ascending.

@@ -47,9 +47,9 @@ pub struct Pier {
 /// The frame mesh with its DOF numbering.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
-    /// Nodes.
+    /// The nodes: the deck's from left to right, then each pier's below the deck, base first.
     pub nodes: Vec<Node>,
-    /// Elements.
+    /// The frame elements (deck and piers), each joining two nodes.
     pub elements: Vec<FrameElement>,
     /// For each node, the global index of its (u, w, theta) DOFs, `None` where fixed.
     pub dofs: Vec<[Option<usize>; NODE_DOFS]>,

@@ -42,7 +42,7 @@ impl Csc {
         }
     }
 
-    /// Dimension.
+    /// The matrix order (number of rows = number of columns).
     pub fn n(&self) -> usize {
         self.n
     }
@@ -161,7 +161,7 @@ impl Cholesky {
             .map_err(|_| PhysicsError::NotPositiveDefinite { matrix })
     }
 
-    /// Dimension.
+    /// The order of the factorized matrix.
     pub fn n(&self) -> usize {
         self.symbolic.nrows()
     }

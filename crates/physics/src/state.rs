@@ -7,11 +7,11 @@ use super::kinematics::AveragedMotion;
 /// Displacements, velocities and accelerations of a set of DOFs.
 #[derive(Debug, PartialEq, Default)]
 pub struct Dofs {
-    /// Displacements.
+    /// Displacements (m or rad), one per DOF.
     pub d: Vec<f64>,
-    /// Velocities.
+    /// Velocities (m/s or rad/s), one per DOF.
     pub v: Vec<f64>,
-    /// Accelerations.
+    /// Accelerations (m/s² or rad/s²), one per DOF.
     pub a: Vec<f64>,
 }
 

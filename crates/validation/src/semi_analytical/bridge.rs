@@ -94,9 +94,9 @@ pub struct BridgeIntegrator {
     coefficients: NewmarkCoefficients,
     /// Displacements of the free DOFs at the last committed step (m, rad).
     pub d: Vec<f64>,
-    /// Velocities.
+    /// Velocities of the free DOFs at the last committed step (m/s, rad/s).
     pub v: Vec<f64>,
-    /// Accelerations.
+    /// Accelerations of the free DOFs at the last committed step (m/s², rad/s²).
     pub a: Vec<f64>,
     a_start: Vec<f64>,
     history: Vec<f64>,
@@ -218,11 +218,6 @@ impl BridgeIntegrator {
             point.add_force(fz, fx, &mut self.trial);
         }
         self.effective.solve_in_place(&mut self.trial);
-        &self.trial
-    }
-
-    /// The displacements of the last trial.
-    pub fn trial_displacements(&self) -> &[f64] {
         &self.trial
     }
 

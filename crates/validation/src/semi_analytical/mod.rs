@@ -70,6 +70,8 @@ pub mod bridge;
 pub mod contact;
 pub mod vehicle;
 
+use bridge::BridgeIntegrator;
+use contact::{ContactForces, ContactSprings, Crossing, RoadDisplacement, WheelSupport};
 use vbi_physics::config::{BridgeConfig, SimulationConfig, TwoAxleVehicleConfig};
 use vbi_physics::error::PhysicsError;
 use vbi_physics::kinematics::AveragedMotion;
@@ -77,8 +79,6 @@ use vbi_physics::mesh::Mesh;
 use vbi_physics::newmark::NewmarkParams;
 use vbi_physics::outputs::{DeckResponse, Kin, VehicleResponse};
 use vbi_physics::roughness::RoadProfile;
-use bridge::BridgeIntegrator;
-use contact::{ContactForces, ContactSprings, Crossing, RoadDisplacement, WheelSupport};
 use vehicle::{Vec7, VehicleIntegrator};
 
 /// Everything the semi-theoretical scheme needs.
@@ -366,11 +366,6 @@ impl SemiAnalytical {
             r1x: self.forces.longitudinal[0],
             r2x: self.forces.longitudinal[1],
         }
-    }
-
-    /// The contact forces of the last step (paper's R1, R2, R1x, R2x).
-    pub fn contact_forces(&self) -> ContactForces {
-        self.forces
     }
 
     /// The deck response at `x` (m): w (Z up, Hermite), u (+X, linear) with velocities and
