@@ -21,6 +21,13 @@
 //! follows the paper literally.
 //!
 //! Entry point: [`Simulation`] built from a [`SimulationConfig`].
+//!
+//! The crate cannot reach the FMU layer: `vehicle_bridge` is not among its dependencies, so
+//! this does not compile (tests/layering.rs keeps the dependency list as it is):
+//!
+//! ```compile_fail
+//! use vehicle_bridge::model::variables::VARIABLES;
+//! ```
 #![forbid(unsafe_code)]
 
 pub mod assembly;
