@@ -27,7 +27,6 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 import md_variables  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent

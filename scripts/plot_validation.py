@@ -1,7 +1,7 @@
 """Plots of the validation study (docs/validation.md) from the CSVs that
 `target/release/validation_study --out-dir out/validation` writes.
 
-    .venv/bin/python scripts/plot_validation.py [--in out/validation] [--out docs/figures]
+    .venv/bin/python scripts/plot_validation.py [--in out/validation] [--out out/figures]
 
 Writes validation_convergence.png (the FE scheme's largest difference from the
 semi-theoretical scheme against dt, on the reference's mesh, per channel group and case) and
@@ -100,7 +100,7 @@ def overlay_plot(src, out, case="ex2-3"):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--in", dest="src", default="out/validation")
-    parser.add_argument("--out", default="docs/figures")
+    parser.add_argument("--out", default="out/figures")
     args = parser.parse_args()
     src, out = pathlib.Path(args.src), pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -23,3 +23,17 @@ if [ "$want" != "$have" ]; then
 else
     echo "setup_venv: $VENV up to date"
 fi
+
+# The vbi package (pyproject.toml, python/vbi/), editable, so .venv/bin/vbi runs this checkout's
+# code: again only when pyproject.toml or the checkout's place changed (stamp), or vbi is missing.
+PKG_STAMP="$VENV/vbi-package.sha256"
+want="$(sha256sum pyproject.toml | cut -d' ' -f1) $(pwd)"
+have="$(cat "$PKG_STAMP" 2>/dev/null || true)"
+if [ "$want" != "$have" ] || [ ! -x "$VENV/bin/vbi" ]; then
+    echo "setup_venv: installing the vbi package (editable)"
+    "$VENV/bin/python" -m pip install --disable-pip-version-check --quiet \
+        --no-build-isolation --no-deps -e .
+    echo "$want" > "$PKG_STAMP"
+else
+    echo "setup_venv: vbi package up to date"
+fi

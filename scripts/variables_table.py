@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Prints the FMU's variables as a Markdown table, read from modelDescription.xml.
 
-    python3 scripts/variables_table.py [path/to/modelDescription.xml] > table.md
+    python3 scripts/variables_table.py [MODEL_DESCRIPTION] > table.md
     python3 scripts/variables_table.py --update-readme
 
 The README's variables table is this script's output, pasted between the markers
@@ -11,11 +11,11 @@ Standard library only.
 """
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import md_variables  # noqa: E402
+import md_variables  # next to this script: a script's folder is on the import path
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -49,10 +49,23 @@ def readme_with_table(readme: str, table: str) -> str:
 
 
 def main(argv: list[str]) -> int:
-    args = [a for a in argv[1:] if a != "--update-readme"]
-    path = Path(args[0]) if args else ROOT / "modelDescription" / "modelDescription.xml"
-    table = markdown_table(md_variables.read(path))
-    if "--update-readme" in argv:
+    ap = argparse.ArgumentParser(
+        prog="variables_table.py",
+        description="Prints the FMU's variables as a Markdown table read from "
+                    "modelDescription.xml, or pastes it into README.md between the markers "
+                    f"{BEGIN} and {END}.")
+    default = ROOT / "modelDescription" / "modelDescription.xml"
+    ap.add_argument("model_description", nargs="?", type=Path, default=default,
+                    metavar="MODEL_DESCRIPTION",
+                    help=f"the modelDescription.xml to read (default: {default.relative_to(ROOT)})")
+    ap.add_argument("--update-readme", action="store_true",
+                    help="replace the table in README.md instead of printing it")
+    args = ap.parse_args(argv[1:])
+    if not args.model_description.is_file():
+        print(f"variables_table.py: error: {args.model_description} not found", file=sys.stderr)
+        return 2
+    table = markdown_table(md_variables.read(args.model_description))
+    if args.update_readme:
         readme = ROOT / "README.md"
         readme.write_text(readme_with_table(readme.read_text(encoding="utf-8"), table),
                           encoding="utf-8")

@@ -1,6 +1,8 @@
 """Session fixtures: the FMU built once by scripts/build_fmu.py, its model description, one
-extracted copy (so several instances share one loaded library), and a cache of the paper's
-validation cases simulated with fmpy.simulate_fmu."""
+extracted copy (so several instances share one loaded library) as a vbi.fmu.Model, and a cache
+of the paper's validation cases (vbi.cases, read from scenarios/*.toml) simulated with
+fmpy.simulate_fmu. The vbi package is imported as installed (pip install -e ., which
+scripts/setup_venv.sh does)."""
 from __future__ import annotations
 
 import subprocess
@@ -10,11 +12,10 @@ from pathlib import Path
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 
+from vbi import cases as vbi_cases
+from vbi.fmu import Model
+
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import vbi_cases  # noqa: E402
-
 OUTPUT_INTERVAL = 1e-3
 
 
@@ -36,6 +37,12 @@ def model_description(fmu_path):
 @pytest.fixture(scope="session")
 def unzipdir(fmu_path, tmp_path_factory) -> str:
     return extract(str(fmu_path), unzipdir=str(tmp_path_factory.mktemp("unzipped")))
+
+
+@pytest.fixture(scope="session")
+def model(fmu_path, unzipdir) -> Model:
+    """The FMU for vbi.fmu.Slave instances (the one FMU driver of the project)."""
+    return Model(fmu_path, unzipdir=unzipdir)
 
 
 @pytest.fixture(scope="session")

@@ -207,17 +207,18 @@ def worst(stats: dict) -> tuple[str, float]:
 # --- the same FMI calls through fmpy's FMU2Slave ------------------------------------------------
 def replay(model_description, unzipdir, start_values: dict, a0_of, points, steps,
            outputs: list[str]) -> np.ndarray:
-    """The FMU driven call by call (fmuharness.Instance: setReal start values, setupExperiment,
+    """The FMU driven call by call (vbi.fmu.Slave: setReal start values, setupExperiment,
     enter/exitInitializationMode, then per step setReal(a0), doStep(points[n], steps[n]),
     getReal): the outputs after each step, columns in the order of `outputs`."""
-    from fmuharness import Instance
+    from vbi.fmu import Model, Slave
 
-    with Instance(model_description, unzipdir, "replay") as inst:
+    with Slave(Model(unzipdir, unzipdir=unzipdir), "replay") as inst:
         inst.initialize(start_values)
         vrs = [inst.vr[n] for n in outputs]
         rows = []
         for t, h in zip(points, steps):
-            inst.step(t, h, a0_of(t))
+            inst.t = t
+            inst.step(h, a0_of(t))
             rows.append(inst.fmu.getReal(vrs))
     return np.asarray(rows, dtype=np.float64)
 
@@ -228,7 +229,7 @@ RUNNERS = {"libcosim": run_libcosim, "ecos": run_ecos}
 
 def main(argv: list[str]) -> int:
     """python importers_support.py {libcosim,ecos} FMU CASE OUT.npz [--h 0.001]: runs the
-    validation case CASE (scripts/vbi_cases.py) in the master, 1 ms steps to the last grid point
+    validation case CASE (vbi.cases, from scenarios/CASE.toml) in the master, 1 ms steps to the last grid point
     at or before the case's end, and saves the table and the info (JSON) to OUT.npz."""
     ap = argparse.ArgumentParser(description=main.__doc__.split(":")[0])
     ap.add_argument("master", choices=sorted(RUNNERS))
@@ -238,10 +239,9 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--h", type=float, default=1e-3, help="communication step (s)")
     args = ap.parse_args(argv)
 
-    root = Path(__file__).resolve().parents[2]
-    sys.path.insert(0, str(root / "scripts"))
-    import vbi_cases
     from fmpy import read_model_description
+
+    from vbi import cases as vbi_cases
 
     case = vbi_cases.CASES[args.case]
     md = read_model_description(str(args.fmu), validate=False)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import vbi_cases
+from vbi import cases as vbi_cases
 from reference_fe import Params, Reference
 
 SMOOTH_TOL = 0.005  # of the channel's peak |value| (deck: of the peak over all deck sensors)

@@ -4,6 +4,7 @@ handling, and instances in parallel threads. Reference: FMI 2.0.4 standard, sect
 (getting and setting the FMU state) and 4.2 (the co-simulation state machine)."""
 from __future__ import annotations
 
+import math
 import os
 import threading
 
@@ -12,24 +13,39 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 
-import vbi_cases
-from fmuharness import Instance, braking_a0, grid
+from vbi import cases as vbi_cases
+from vbi.fmu import Slave
 
 BRAKING = {"vehicle.v0": 40.0}
 H = 1e-3
 
 
-def test_closed_loop_braking_to_target_speed(model_description, unzipdir):
+def braking_a0(a0: float, t_switch: float):
+    """a0 until t_switch (exclusive, with a tolerance for float time stamps), then 0."""
+
+    def f(t: float) -> float:
+        return a0 if t < t_switch and not math.isclose(t, t_switch, abs_tol=1e-9) else 0.0
+
+    return f
+
+
+def grid(ticks, unit: float) -> list[float]:
+    """Time stamps from integer tick counts (avoids accumulated rounding): ticks * unit."""
+    return [k * unit for k in ticks]
+
+
+def test_closed_loop_braking_to_target_speed(model):
     """A controller reads vehicle.v after every 1 ms step and brakes at -5 m/s2 while v > 30."""
-    with Instance(model_description, unzipdir, "closed_loop") as inst:
+    with Slave(model, "closed_loop") as inst:
         inst.initialize(BRAKING)
-        v = inst.get_real("vehicle.v")
+        v = inst.get("vehicle.v")
         assert v == 40.0
         speeds = []
         for k in range(3000):
             a0 = -5.0 if v > 30.0 else 0.0
-            inst.step(k * H, H, a0)
-            v = inst.get_real("vehicle.v")
+            inst.t = k * H
+            inst.step(H, a0)
+            v = inst.get("vehicle.v")
             speeds.append(v)
     speeds = np.array(speeds)
     assert abs(speeds[-1] - 30.0) <= 0.01
@@ -41,49 +57,49 @@ def _ex2_case3_a0():
     return braking_a0(-5.0, 2.0)
 
 
-def test_get_set_fmu_state_replays_bit_identically(model_description, unzipdir):
+def test_get_set_fmu_state_replays_bit_identically(model):
     a0 = _ex2_case3_a0()
-    with Instance(model_description, unzipdir, "state") as inst:
+    with Slave(model, "state") as inst:
         inst.initialize(BRAKING)
         inst.run(grid(range(0, 1001), H), a0)  # to t = 1
         state = inst.fmu.getFMUstate()
-        at_1 = inst.read_outputs()
+        at_1 = inst.outputs()
         first = inst.run(grid(range(1000, 2001), H), a0)  # t = 1 .. 2 (a0 switches at 2)
         inst.fmu.setFMUstate(state)
-        assert np.array_equal(inst.read_outputs(), at_1)
+        assert np.array_equal(inst.outputs(), at_1)
         second = inst.run(grid(range(1000, 2001), H), a0)
         inst.fmu.freeFMUstate(state)
     assert np.array_equal(first, second)
     assert not np.array_equal(first[0], first[-1])  # something happened in between
 
 
-def test_serialized_state_continues_in_a_new_instance(model_description, unzipdir):
+def test_serialized_state_continues_in_a_new_instance(model):
     a0 = _ex2_case3_a0()
-    with Instance(model_description, unzipdir, "uninterrupted") as ref:
+    with Slave(model, "uninterrupted") as ref:
         ref.initialize(BRAKING)
         uninterrupted = ref.run(grid(range(0, 2501), H), a0)  # t = 0 .. 2.5
 
-    with Instance(model_description, unzipdir, "source") as src:
+    with Slave(model, "source") as src:
         src.initialize(BRAKING)
         src.run(grid(range(0, 1001), H), a0)
         state = src.fmu.getFMUstate()
         blob = src.fmu.serializeFMUstate(state)
         src.fmu.freeFMUstate(state)
-        at_1 = src.read_outputs()
+        at_1 = src.outputs()
     assert isinstance(blob, (bytes, bytearray)) and len(blob) > 0
 
-    with Instance(model_description, unzipdir, "target") as dst:
+    with Slave(model, "target") as dst:
         dst.initialize(BRAKING)
         restored = dst.fmu.deSerializeFMUstate(blob)
         dst.fmu.setFMUstate(restored)
         dst.fmu.freeFMUstate(restored)
-        assert np.array_equal(dst.read_outputs(), at_1)
+        assert np.array_equal(dst.outputs(), at_1)
         continued = dst.run(grid(range(1000, 2501), H), a0)
     assert np.array_equal(continued, uninterrupted[1000:])
 
 
-def test_corrupt_serialized_state_is_rejected(model_description, unzipdir):
-    with Instance(model_description, unzipdir, "corrupt") as inst:
+def test_corrupt_serialized_state_is_rejected(model):
+    with Slave(model, "corrupt") as inst:
         inst.initialize(BRAKING)
         state = inst.fmu.getFMUstate()
         blob = bytearray(inst.fmu.serializeFMUstate(state))
@@ -93,14 +109,14 @@ def test_corrupt_serialized_state_is_rejected(model_description, unzipdir):
             inst.fmu.deSerializeFMUstate(truncated)
 
 
-def test_reset_then_rerun_equals_a_fresh_run(model_description, unzipdir):
+def test_reset_then_rerun_equals_a_fresh_run(model):
     a0 = _ex2_case3_a0()
     times = grid(range(0, 1501), H)
-    with Instance(model_description, unzipdir, "fresh") as fresh:
+    with Slave(model, "fresh") as fresh:
         fresh.initialize({})
         expected = fresh.run(times, lambda t: 2.0)
 
-    with Instance(model_description, unzipdir, "reused") as inst:
+    with Slave(model, "reused") as inst:
         inst.initialize({**BRAKING, "vehicle.m3": 25e3})
         inst.run(grid(range(0, 800), H), a0)
         inst.fmu.terminate()
@@ -108,8 +124,8 @@ def test_reset_then_rerun_equals_a_fresh_run(model_description, unzipdir):
         # after reset every variable is back at its start value (FMI 2.0, fmi2Reset)
         inst.fmu.setupExperiment(startTime=0.0)
         inst.fmu.enterInitializationMode()
-        assert inst.get_real("vehicle.v0") == 30.0
-        assert inst.get_real("vehicle.m3") == 18e3
+        assert inst.get("vehicle.v0") == 30.0
+        assert inst.get("vehicle.m3") == 18e3
         inst.fmu.exitInitializationMode()
         again = inst.run(times, lambda t: 2.0)
     assert np.array_equal(again, expected)
@@ -124,20 +140,20 @@ SMOOTH = ["vehicle.x", "vehicle.v", "vehicle.v3", "vehicle.phi", "vehicle.u3"] +
     f"sensor[{k}].{c}" for k in range(1, 5) for c in ("w", "u")]
 
 
-def _run_ticks(model_description, unzipdir, ticks, name):
-    with Instance(model_description, unzipdir, name) as inst:
+def _run_ticks(model, ticks, name):
+    with Slave(model, name) as inst:
         inst.initialize(BRAKING)
         out = inst.run(grid(ticks, TICK), lambda t: -5.0)
-        names = inst.outputs
+        names = inst.out_names
     return dict(zip(ticks[1:], out)), names
 
 
 @pytest.fixture(scope="module")
-def uniform_run(model_description, unzipdir):
-    return _run_ticks(model_description, unzipdir, list(range(0, T_TICKS + 1, 10)), "uniform")
+def uniform_run(model):
+    return _run_ticks(model, list(range(0, T_TICKS + 1, 10)), "uniform")
 
 
-def test_alternating_1ms_2ms_steps_match_uniform(model_description, unzipdir, uniform_run):
+def test_alternating_1ms_2ms_steps_match_uniform(model, uniform_run):
     """h = 2 ms is split into two 1 ms substeps, the uniform run's own grid: agreement to
     round-off (1e-9 of each channel's peak)."""
     ticks, t = [0], 0
@@ -145,7 +161,7 @@ def test_alternating_1ms_2ms_steps_match_uniform(model_description, unzipdir, un
         t += 10 if len(ticks) % 2 == 1 else 20
         ticks.append(t)
     assert ticks[-1] == T_TICKS
-    uneven, names = _run_ticks(model_description, unzipdir, ticks, "alternating")
+    uneven, names = _run_ticks(model, ticks, "alternating")
     uniform, _ = uniform_run
     shared = sorted(set(uneven) & set(uniform))
     assert len(shared) == len(ticks) - 1
@@ -157,7 +173,7 @@ def test_alternating_1ms_2ms_steps_match_uniform(model_description, unzipdir, un
         assert np.max(np.abs(a[:, j] - b[:, j])) <= 1e-9 * scale, name
 
 
-def test_steps_of_3_7ms_match_uniform_within_discretization(model_description, unzipdir,
+def test_steps_of_3_7ms_match_uniform_within_discretization(model,
                                                              uniform_run):
     """h = 3.7 ms is split into 4 substeps of 0.925 ms (at most solver.dt): a different Newmark
     grid, whose error is second order in dt. The smooth channels (body, deck at the sensors)
@@ -167,7 +183,7 @@ def test_steps_of_3_7ms_match_uniform_within_discretization(model_description, u
     resolves: not compared sample by sample."""
     ticks = list(range(0, T_TICKS + 1, 37))
     assert ticks[-1] == T_TICKS
-    coarse, names = _run_ticks(model_description, unzipdir, ticks, "h3.7ms")
+    coarse, names = _run_ticks(model, ticks, "h3.7ms")
     uniform, _ = uniform_run
     shared = sorted(set(coarse) & set(uniform))
     assert len(shared) == T_TICKS // 370
@@ -194,11 +210,11 @@ def test_steps_of_3_7ms_match_uniform_within_discretization(model_description, u
     assert not bad, "\n".join(bad)
 
 
-def test_do_step_before_initialization_is_an_error(model_description, unzipdir):
+def test_do_step_before_initialization_is_an_error(model):
     """doStep in the instantiated state and in initialization mode is refused with fmi2Error.
     After fmi2Error the standard allows only fmi2Reset (or fmi2SetFMUstate) or
     fmi2FreeInstance; after reset the instance runs normally."""
-    with Instance(model_description, unzipdir, "too_early") as inst:
+    with Slave(model, "too_early") as inst:
         inst.set(BRAKING)
         with pytest.raises(FMICallException):
             inst.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
@@ -210,17 +226,17 @@ def test_do_step_before_initialization_is_an_error(model_description, unzipdir):
             inst.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
         inst.fmu.reset()
         inst.initialize(BRAKING)
-        inst.step(0.0, H, -5.0)
-        assert inst.get_real("vehicle.v") == pytest.approx(40.0 - 5.0 * H, abs=1e-12)
+        inst.step(H, -5.0)  # from t = 0
+        assert inst.get("vehicle.v") == pytest.approx(40.0 - 5.0 * H, abs=1e-12)
     # the process and the library are fine: a new instance runs normally
-    with Instance(model_description, unzipdir, "after_error") as inst:
+    with Slave(model, "after_error") as inst:
         inst.initialize(BRAKING)
-        inst.step(0.0, H, -5.0)
-        assert inst.get_real("vehicle.v") == pytest.approx(40.0 - 5.0 * H, abs=1e-12)
+        inst.step(H, -5.0)  # from t = 0
+        assert inst.get("vehicle.v") == pytest.approx(40.0 - 5.0 * H, abs=1e-12)
 
 
-def test_negative_mass_is_rejected_with_its_name(model_description, unzipdir):
-    with Instance(model_description, unzipdir, "bad_mass") as inst:
+def test_negative_mass_is_rejected_with_its_name(model):
+    with Slave(model, "bad_mass") as inst:
         with pytest.raises(FMICallException):
             inst.set({"vehicle.m1": -1.0})
             inst.fmu.setupExperiment(startTime=0.0)
@@ -269,33 +285,33 @@ def test_two_instances_in_parallel_threads_match_sequential_runs(model_descripti
             assert np.array_equal(sequential[name][field], parallel[name][field]), (name, field)
 
 
-def test_input_derivative_ramps_a0_exactly(model_description, unzipdir):
+def test_input_derivative_ramps_a0_exactly(model):
     """canInterpolateInputs: a0(t) = a0 + s (t - t_n) over a step when its first derivative is
     set; x and v then follow the cubic and quadratic exactly (over 100 substeps: round-off)."""
-    assert model_description.coSimulation.canInterpolateInputs
+    assert model.md.coSimulation.canInterpolateInputs
     a0, slope, h = -5.0, 2.0, 0.1
-    with Instance(model_description, unzipdir, "ramp") as inst:
+    with Slave(model, "ramp") as inst:
         inst.initialize(BRAKING)
         inst.fmu.setRealInputDerivatives([inst.vr["a0"]], [1], [slope])
-        inst.step(0.0, h, a0)
-        assert inst.get_real("vehicle.v") == pytest.approx(40.0 + a0 * h + slope * h**2 / 2,
+        inst.step(h, a0)  # from t = 0
+        assert inst.get("vehicle.v") == pytest.approx(40.0 + a0 * h + slope * h**2 / 2,
                                                            abs=1e-11)
-        assert inst.get_real("vehicle.x") == pytest.approx(
+        assert inst.get("vehicle.x") == pytest.approx(
             40.0 * h + a0 * h**2 / 2 + slope * h**3 / 6, abs=1e-11)
 
 
-def test_output_derivatives_of_displacements(model_description, unzipdir):
+def test_output_derivatives_of_displacements(model):
     """maxOutputDerivativeOrder = 2 for the displacement outputs: d/dt vehicle.x = vehicle.v,
     d2/dt2 vehicle.v3 = vehicle.a3, d2/dt2 sensor[k].w = sensor[k].a."""
-    assert model_description.coSimulation.maxOutputDerivativeOrder >= 2
-    with Instance(model_description, unzipdir, "derivatives") as inst:
+    assert model.md.coSimulation.maxOutputDerivativeOrder >= 2
+    with Slave(model, "derivatives") as inst:
         inst.initialize(BRAKING)
         inst.run(grid(range(0, 301), H), lambda t: -5.0)
         vr = inst.vr
         dx, ddx = inst.fmu.getRealOutputDerivatives([vr["vehicle.x"]] * 2, [1, 2])
-        assert dx == inst.get_real("vehicle.v") and ddx == -5.0
+        assert dx == inst.get("vehicle.v") and ddx == -5.0
         _, ddv3 = inst.fmu.getRealOutputDerivatives([vr["vehicle.v3"]] * 2, [1, 2])
-        assert ddv3 == inst.get_real("vehicle.a3")
+        assert ddv3 == inst.get("vehicle.a3")
         for k in range(1, 5):
             _, ddw = inst.fmu.getRealOutputDerivatives([vr[f"sensor[{k}].w"]] * 2, [1, 2])
-            assert ddw == inst.get_real(f"sensor[{k}].a")
+            assert ddw == inst.get(f"sensor[{k}].a")

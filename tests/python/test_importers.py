@@ -36,7 +36,7 @@ import numpy as np
 import pytest
 
 import importers_support as S
-import vbi_cases
+from vbi import cases as vbi_cases
 
 CASE = "ex2_case3"
 H = 1e-3

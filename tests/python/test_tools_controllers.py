@@ -1,24 +1,14 @@
-"""Braking controllers in the loop: the Python controllers (scripts/controllers.py) and the
-pythonfmu controller FMU coupled by scripts/cosim_master.py with step rejection."""
+"""Braking controllers in the loop: the Python controllers (vbi.controllers, `vbi controller`)
+and the pythonfmu controller FMU coupled by vbi.cosim (`vbi cosim`) with step rejection."""
 from __future__ import annotations
-
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import controllers  # noqa: E402
-import cosim_master  # noqa: E402
-from vbi.braking_law import TrackSpeed, stopping_distance  # noqa: E402
-from vbi.fmu import Model  # noqa: E402
-
-
-@pytest.fixture(scope="module")
-def model(fmu_path, unzipdir):
-    return Model(fmu_path, unzipdir=unzipdir)
+from vbi import controllers
+from vbi import cosim as cosim_master
+from vbi.braking_law import stopping_distance
+from vbi.cli import main as vbi
 
 
 @pytest.fixture(scope="module")
@@ -53,11 +43,61 @@ def test_stop_that_needs_more_than_a_max_overshoots(model):
 
 
 def test_speed_tracking(model):
-    ctl = TrackSpeed(controllers.speed_profile)
-    res = controllers.run_closed_loop(model, ctl, {"vehicle.v0": 30.0}, 0.01, t_max=14.0)
-    e = res["vehicle.v"] - controllers.speed_profile(res["time"])
+    ctl, res = controllers.track_speed(model, controllers.speed_profile, v0=30.0)
+    e = res["vehicle.v"] - res["v_ref"]
     assert np.sqrt(np.mean(e * e)) < 0.3
     assert abs(e[-1]) < 0.01
+    assert controllers.check_track(controllers.speed_profile, 30.0, 4.0, 10.0, 2.0, 0.01,
+                                   14.0) == []
+
+
+def test_tracking_honours_tight_limits_and_says_it_lags(model):
+    """--a-max 1 --j-max 2: the profile needs 3 m/s2, so a warning; a0 stays within +-1 and
+    moves at most 2 m/s3 (the limits given, not the defaults); the speed lags behind the ramp
+    by about (3 - 1) m/s2 x 5 s = 10 m/s at its end."""
+    warnings = controllers.check_track(controllers.speed_profile, 30.0, 1.0, 2.0, 2.0, 0.01, 14.0)
+    assert len(warnings) == 1 and "3 m/s2 > --a-max 1" in warnings[0]
+    ctl, res = controllers.track_speed(model, controllers.speed_profile, v0=30.0, a_max=1.0,
+                                       j_max=2.0)
+    assert np.max(np.abs(res["a0"])) <= 1.0 + 1e-12
+    assert np.max(np.abs(res["slope"])) <= 2.0 + 1e-12
+    assert np.max(np.abs(np.diff(res["a0"][:-1]))) <= 2.0 * 0.01 * (1 + 1e-12)
+    e = res["vehicle.v"] - res["v_ref"]
+    assert 8.0 < np.max(e) < 10.5
+
+
+def test_unreachable_stop_is_warned_and_overshoots_as_predicted(model):
+    """--x-target 10 --v0 30: stopping at a_max 6 with j_max 5 takes 84.6 m; the warning says
+    so, and the vehicle stops within a control step's travel of that prediction."""
+    need = stopping_distance(30.0, 6.0, 5.0)
+    (w,) = controllers.check_stop(10.0, 30.0, 3.0, 6.0, 5.0, 0.01)
+    assert f"takes {need:.2f} m" in w and "overshoot" in w
+    ctl, res = controllers.stop_at_target(model, 10.0, 30.0, 3.0, 6.0, 5.0, 0.01)
+    assert res["vehicle.x"][-1] == pytest.approx(need, abs=30.0 * 0.01 * 2)
+    assert controllers.check_stop(100.0, 20.0, 3.0, 6.0, 5.0, 0.01) == []
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["stop", "--v0", "0"], "--v0 0: must be > 0 m/s"),
+    (["stop", "--a-max", "2", "--a-brake", "3"], "--a-max 2 < --a-brake 3"),
+    (["stop", "--x-target", "-5"], "--x-target -5: must be ahead of the front axle"),
+    (["stop", "--dt", "0"], "--dt 0: must be > 0 s"),
+    (["track", "--j-max", "0"], "--j-max 0: must be > 0 m/s3"),
+])
+def test_controller_option_errors(argv, message, capsys):
+    assert vbi(["controller", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") <= 2, err
+
+
+def test_controller_cli_writes_under_out(fmu_path, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert vbi(["controller", "stop", "--fmu", str(fmu_path), "--x-target", "10",
+                "--v0", "30"]) == 0
+    cap = capsys.readouterr()
+    assert "warning: the target x = 10 m cannot be reached" in cap.err
+    for f in ("controller_stop.csv", "controller_stop.json", "controller_stop.png"):
+        assert (tmp_path / "out" / "controller" / f).is_file()
 
 
 def test_cosim_rollback_locates_the_event_and_replays_bit_identically(model, controller_fmu):

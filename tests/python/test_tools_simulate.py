@@ -1,24 +1,19 @@
-"""scripts/simulate.py and its runner (scripts/vbi/scenario.py)."""
+"""`vbi simulate` and its runner (vbi.scenario)."""
 from __future__ import annotations
 
+import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from conftest import ROOT
-import vbi_cases
-
-sys.path.insert(0, str(ROOT / "scripts"))
-from vbi import scenario as scn_mod  # noqa: E402
-from vbi.fmu import Model  # noqa: E402
-
-
-@pytest.fixture(scope="module")
-def model(fmu_path, unzipdir):
-    return Model(fmu_path, unzipdir=unzipdir)
+from vbi import cases as vbi_cases
+from vbi import scenario as scn_mod
+from vbi.cli import main as vbi
 
 
 def test_paper_scenario_matches_fmpy_simulate_fmu_and_closed_form(model, run_case):
@@ -27,7 +22,6 @@ def test_paper_scenario_matches_fmpy_simulate_fmu_and_closed_form(model, run_cas
     grid) and switches a0 exactly at t = 2 s and ends at the contract's t_end."""
     case = vbi_cases.CASES["ex2_case3"]
     scn = scn_mod.load(ROOT / "scenarios" / "ex2_case3.toml")
-    scn.fmu = model.fmu
     res = scn_mod.run(scn, model, progress=False)
     assert res["time"][-1] == pytest.approx(case.t_end, abs=1e-9)
     ev = dict((round(t, 9), m) for t, m in res.events)
@@ -57,7 +51,7 @@ def test_position_segment_switches_exactly_at_the_position(model):
     scn = scn_mod.Scenario(name="pos", parameters={"vehicle.v0": v0},
                            schedule=scn_mod.SegmentSchedule([scn_mod.Segment(-4.0, until_position=50.0),
                                                              scn_mod.Segment(0.0)]),
-                           interval=1e-2, stop_time=2.5, rear_off_deck=False, fmu=model.fmu)
+                           interval=1e-2, stop_time=2.5, rear_off_deck=False)
     res = scn_mod.run(scn, model, progress=False)
     t_sw = (v0 - math.sqrt(v0 * v0 - 400.0)) / 4.0
     (t_ev, _), = res.events
@@ -97,16 +91,48 @@ def test_drive_cycles(model, tmp_path):
     assert res["a0"].min() >= -6.0 and res["a0"].max() <= 3.0
 
 
-def test_cli_writes_csv_and_plots(fmu_path, tmp_path):
+def test_speed_cycle_result_carries_the_target_speed(model, tmp_path):
+    (tmp_path / "v.csv").write_text("time,v\n0,30\n1,30\n2,25\n")
+    (tmp_path / "v.toml").write_text(
+        '[parameters]\n"vehicle.v0" = 30.0\n[drive_cycle]\nfile = "v.csv"\nkind = "speed"\n'
+        '[output]\ninterval = 0.01\n[stop]\ntime = 2.0\n')
+    res = scn_mod.run(scn_mod.load(tmp_path / "v.toml"), model, progress=False)
+    np.testing.assert_allclose(res["v_ref"], np.interp(res["time"], [0, 1, 2], [30, 30, 25]))
+    assert res.units["v_ref"] == "m/s" and res.units["vehicle.v"] == "m/s"
+
+
+def test_cli_writes_csv_sidecar_and_plots(fmu_path, tmp_path, monkeypatch, capsys):
+    """Run from another folder: the outputs go under ./out/scenarios, with a sidecar JSON of
+    units and settings; nothing is written into the checkout."""
+    monkeypatch.chdir(tmp_path)
     (tmp_path / "s.toml").write_text(
         'name = "cli"\n[parameters]\n"vehicle.v0" = 25.0\n[[segment]]\na0 = -3.0\n'
         'until_time = 0.5\n[[segment]]\na0 = 0.0\n[output]\ninterval = 0.005\n[stop]\ntime = 1.0\n')
-    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "simulate.py"),
-                          str(tmp_path / "s.toml"), "--out", str(tmp_path / "o"), "--fmu",
-                          str(fmu_path), "--quiet"], capture_output=True, text=True, check=True)
-    assert "event t = 0.500000 s" in out.stdout
-    data = np.genfromtxt(tmp_path / "o" / "cli.csv", delimiter=",", names=True, deletechars="")
+    assert vbi(["simulate", "s.toml", "--fmu", str(fmu_path), "--quiet"]) == 0
+    out = tmp_path / "out" / "scenarios"
+    data = np.genfromtxt(out / "cli.csv", delimiter=",", names=True, deletechars="")
     assert len(data) == 201 and data["time"][-1] == pytest.approx(1.0)
     assert data["vehicle.v"][-1] == pytest.approx(25.0 - 1.5, abs=1e-12)
+    meta = json.loads((out / "cli.json").read_text())
+    units = {c["name"]: c["unit"] for c in meta["columns"]}
+    assert [c["name"] for c in meta["columns"]] == list(data.dtype.names)
+    assert units["time"] == "s" and units["sensor[1].w"] == "m" and units["pier[1].V"] == "N"
+    assert meta["settings"]["parameters"] == {"vehicle.v0": 25.0}
+    assert meta["settings"]["events"][0]["time"] == pytest.approx(0.5, abs=1e-12)
     for p in ("cli_deck.png", "cli_vehicle.png"):
-        assert (tmp_path / "o" / p).stat().st_size > 10_000
+        assert (out / p).stat().st_size > 10_000
+
+
+def test_console_script_runs_a_paper_case_by_name(fmu_path, tmp_path):
+    """The installed `vbi` command (pip install -e .), a paper case by name, the FMU from
+    the environment variable."""
+    exe = Path(sys.executable).with_name("vbi")
+    env = {"VBI_FMU": str(fmu_path), "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([str(exe), "simulate", "ex1_case2", "--out", str(tmp_path), "--quiet",
+                          "--no-plots"], capture_output=True, text=True, env=env, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    case = vbi_cases.CASES["ex1_case2"]
+    data = np.genfromtxt(tmp_path / "ex1_case2.csv", delimiter=",", names=True, deletechars="")
+    assert data["time"][-1] == pytest.approx(case.t_end, abs=1e-9)
+    # ex1 case 2 leaves the 40 m deck (t = 1.70 s) before its a0 switch (t = 5 s)
+    assert f"event t = {case.t_rear_leaves:.6f} s: rear axle leaves the deck" in out.stdout

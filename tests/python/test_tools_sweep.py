@@ -1,16 +1,14 @@
-"""scripts/sweep.py: DAF table, identical on dask (LocalCluster on 127.0.0.1) and serially."""
+"""vbi.sweep: the static references against an independent static frame solution, the DAF of
+the braking phase against what a step load on a linear structure can do, and dask = serial."""
 from __future__ import annotations
-
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from reference_fe import Params, Reference
+from vbi import sweep
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import sweep  # noqa: E402
-from vbi import sweep_task  # noqa: E402
+MASS = 20e3  # kg: m1 + m2 + m3 of the default vehicle
 
 
 @pytest.fixture(scope="module")
@@ -20,22 +18,116 @@ def fmu_bytes(fmu_path):
 
 @pytest.fixture(scope="module")
 def reference(fmu_bytes):
-    return sweep_task.static_reference(fmu_bytes, {})
+    return sweep.static_reference(fmu_bytes, {})
 
 
-def test_static_reference_is_static(reference):
-    """The crawl's peak midspan deflection is positive-down, the same order as the simply
-    supported P L^3 / 48 EI for one axle load (the deck is continuous: less), and the unit
-    braking response pushes the deck +X."""
+@pytest.fixture(scope="module")
+def frame():
+    """The default bridge's stiffness (reference_fe, written from the contract alone)."""
+    ref = Reference(Params())
+    return ref, np.linalg.inv(ref.Kb[:ref.nb, :ref.nb])
+
+
+def static_frame(frame, loads):
+    """Static deck displacements (w, u) at the sensors for point loads [(x, Fz, Fx)]."""
+    ref, flex = frame
+    f = np.zeros(ref.nb)
+    for x, fz, fx in loads:
+        nw, nu = ref.shape(x)
+        f += fz * nw[:ref.nb] + fx * nu[:ref.nb]
+    d = flex @ f
+    return [(ref.shape(xs)[0][:ref.nb] @ d, ref.shape(xs)[1][:ref.nb] @ d) for xs in ref.p.sensors]
+
+
+def test_crawl_is_the_static_weight_response(reference, frame):
+    """The 0.5 m/s crawl's deck deflections at the sensors equal the static frame solution for
+    the two axle loads at the same positions (within 1 % of the peak: it is quasi-static)."""
+    ref, _ = frame
     idx = {n: i for i, n in enumerate(reference["names"])}
-    w = reference["crawl"][:, idx["sensor[1].w"]]
-    p = 98100.0
-    ss = p * 40.0 ** 3 / (48 * 2e11 * 0.03)
-    assert 0.3 * ss < -w.min() < 2 * ss * 2
-    assert reference["brake_per_decel"][idx["sensor[2].u"]] > 0
+    crawl = reference["crawl"]
+    r1, r2 = ref.R_static
+    rows = range(0, len(crawl), 40)  # every 1 m
+    for k in (1, 2, 3):
+        got = crawl[list(rows), idx[f"sensor[{k}].w"]]
+        want = [static_frame(frame, [(x, -r1, 0.0), (x - 14.0, -r2, 0.0)])[k - 1][0]
+                for x in crawl[list(rows), idx["vehicle.x"]]]
+        scale = np.max(np.abs(want))
+        assert np.max(np.abs(got - np.array(want))) < 0.01 * scale, k
 
 
-def test_dask_equals_serial(fmu_bytes, reference):
+def test_unit_braking_response_is_the_braking_force(reference, frame):
+    """Per m/s2 of braking: the pier base shears together carry the horizontal force
+    (m1 + m2 + m3) * 1 m/s2, and the deck moves +X as the static frame solution says for the
+    forces the wheels put on it (the braking force and the pitch's vertical load transfer
+    +-Hc m3 / D, a couple)."""
+    idx = {n: i for i, n in enumerate(reference["names"])}
+    unit = reference["brake_per_decel"]
+    total = sum(unit[idx[f"pier[{k}].V"]] for k in sweep.PIERS)
+    assert abs(total) == pytest.approx(MASS, rel=0.005)
+    s1, s2 = reference["wheel_share"]
+    assert s1 + s2 == pytest.approx(1.0, abs=1e-12) and 0.3 < s1 < 0.7
+    # the unit run holds a0 = +0.01 m/s2 from rest: by 10-12 s the vehicle has crept 0.6 m
+    x1 = reference["deck"] / 2 + reference["wheel_base"] / 2 + 0.5 * 0.01 * 121.3
+    r1, r2 = unit[idx["contact.R1"]], unit[idx["contact.R2"]]
+    assert r1 == pytest.approx(-r2, rel=1e-5) and abs(r1) == pytest.approx(2.0 * 18e3 / 14.0,
+                                                                          rel=0.01)
+    want = static_frame(frame, [(x1, -r1, unit[idx["contact.R1x"]]),
+                                (x1 - 14.0, -r2, unit[idx["contact.R2x"]])])[1][1]
+    assert want > 0
+    assert unit[idx["sensor[2].u"]] == pytest.approx(want, rel=0.01)
+
+
+@pytest.fixture(scope="module")
+def braking_rows(fmu_bytes, reference):
+    """Smooth road, v0 = 20 m/s, decel 4 and 6 m/s2, braking from x = 0, 40 and 80 m."""
+    points = sweep.grid([20.0], [4.0, 6.0], [0.0, 40.0, 80.0], [1], 0.0)
+    return sweep.daf_rows(sweep.run_serial(fmu_bytes, points, {}, progress=False), reference)
+
+
+def test_daf_is_that_of_the_braking_phase(braking_rows, reference):
+    """The braking phase starts where asked and ends at the stop (v0^2 / 2 decel later); the
+    static value is the envelope over those positions, so x_brake = 40 and 80 m differ (the
+    old definition, an envelope over the whole crossing, gave them identical values)."""
+    by = {(r["decel"], r["x_brake"]): r for r in braking_rows}
+    for (d, xb), r in by.items():
+        assert r["x_phase_start"] == pytest.approx(xb, abs=1e-6)
+        assert r["x_phase_end"] == pytest.approx(xb + 20.0 ** 2 / (2 * d), abs=0.05)
+        assert r["t_brake"] == pytest.approx(xb / 20.0, abs=1e-9)
+        for k in sweep.PIERS:
+            assert r[f"static_V{k}"] == pytest.approx(
+                sweep.static_values(reference, d, xb, r["x_phase_end"])[f"V{k}"], rel=1e-12)
+    for d in (4.0, 6.0):
+        a, b = by[(d, 40.0)], by[(d, 80.0)]
+        assert a["DAF_V"] != b["DAF_V"] and a["static_V3"] != b["static_V3"]
+        # the governing span is the one the vehicle brakes on: span 1 (0 .. 50 m or less),
+        # span 2 (40 .. 90 m), span 3 (80 .. 130 m)
+        assert [by[(d, x)]["span_w"] for x in (0.0, 40.0, 80.0)] == [1, 2, 3]
+    # more braking, more longitudinal response, dynamic and static
+    for xb in (0.0, 40.0, 80.0):
+        assert by[(6.0, xb)]["u"] > by[(4.0, xb)]["u"]
+        assert by[(6.0, xb)]["static_u"] > by[(4.0, xb)]["static_u"]
+
+
+def test_daf_within_physical_bounds(braking_rows):
+    """w: a load crossing a span at speed v amplifies its deflection by about 1 + alpha at
+    most for alpha = v / (2 f1 L) < 0.5 (moving-force solution of the simply supported beam);
+    f1 >= the simply supported span's pi / (2 L^2) sqrt(EI / m) = 1.20 Hz (continuity and the
+    piers' restraint only stiffen), so DAF_w <= 1 + 0.21 at 20 m/s.
+    u, V: the braking force is applied within the vehicle's longitudinal suspension period
+    (0.2 s), fast against the deck's sway: a step load, which on an undamped structure
+    overshoots its static response (DAF > 1) and, from rest, at most doubles it (DAF <= 2):
+    braking from x = 0 the deck has not been set swaying by the crossing yet. Braking later,
+    the sway the crossing started adds to it (measured up to 2.2 for u); the pier shear stays
+    below 2 (measured 1.30 .. 1.50)."""
+    alpha = 20.0 / (2 * (np.pi / (2 * 40.0 ** 2) * np.sqrt(2e11 * 0.03 / 4e3)) * 40.0)
+    assert alpha == pytest.approx(0.208, abs=0.001)
+    for r in braking_rows:
+        assert 0.95 <= r["DAF_w"] <= 1 + alpha, r
+        assert 1.0 < r["DAF_V"] < 2.0, r
+        assert 1.0 < r["DAF_u"] < (2.0 if r["x_brake"] == 0.0 else 2.5), r
+
+
+def test_dask_equals_serial(fmu_bytes):
     from dask.distributed import Client, LocalCluster
 
     points = sweep.grid([20.0, 30.0], [4.0], [40.0], [1, 2], 1e-6)
@@ -44,10 +136,17 @@ def test_dask_equals_serial(fmu_bytes, reference):
                       dashboard_address=None) as cluster, Client(cluster) as client:
         dist = sweep.run_dask(fmu_bytes, points, {}, client, progress=False)
     assert serial == dist
-    rows = sweep.daf_rows(serial, reference)
-    for r in rows:
-        assert 1.0 < r["DAF_w"] < 2.0
-        assert 1.0 < r["DAF_u"] < 3.0
-        assert r["DAF_V"] > 1.0
     # the road seeds differ (a rough road): different peaks
     assert serial[0]["w1"] != serial[1]["w1"]
+
+
+@pytest.mark.parametrize("point, message", [
+    ({"v0": 0.0, "decel": 4.0, "x_brake": 0.0}, "--v0 0: the speed must be > 0"),
+    ({"v0": 20.0, "decel": 0.0, "x_brake": 0.0}, "--decel 0: the deceleration must be > 0"),
+    ({"v0": 20.0, "decel": -2.0, "x_brake": 0.0}, "--decel -2: the deceleration must be > 0"),
+    ({"v0": 20.0, "decel": 2.0, "x_brake": 120.0}, "--x-brake 120: must be in [0, 120) m"),
+])
+def test_points_without_a_braking_phase_are_errors(point, message):
+    with pytest.raises(sweep.UserError, match=message.replace("[", r"\[").replace("(", r"\(")
+                       .replace(")", r"\)")):
+        sweep.check_point(point, 120.0)

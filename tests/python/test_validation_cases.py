@@ -2,7 +2,7 @@
 validation cases"), each run through fmpy.simulate_fmu with a0 as an input table, checked
 against facts that do not come from the FMU:
 
-- the prescribed averaged motion: x(t), v(t) in closed form (scripts/vbi_cases.py);
+- the prescribed averaged motion: x(t), v(t) in closed form (vbi.cases, from the scenario files);
 - statics: the axle loads of the vehicle at rest, (m1 + m3 D2/D) g and (m2 + m3 D1/D) g;
 - Newton's second law for the whole vehicle along X over a 20 ms window late in the
   acceleration phase, in the discrete form Newmark's scheme satisfies exactly, and, averaged over
@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import vbi_cases
+from vbi import cases as vbi_cases
 
 CASES = sorted(vbi_cases.CASES)
 WINDOW = 0.020  # s, the averaging window for contact forces (they alias at 1 ms sampling)

@@ -1,4 +1,4 @@
-"""Scenario files (TOML) and the step-by-step runner behind scripts/simulate.py.
+"""Scenario files (TOML) and the step-by-step runner behind `vbi simulate`.
 
 A scenario (see docs/tools.md for every key):
 
@@ -43,7 +43,9 @@ from pathlib import Path
 import numpy as np
 
 from . import kinematics as kin
-from .fmu import ROOT, Model, Slave
+from .errors import UserError, check_keys, number
+from .fmu import Model, Slave
+from .paths import fmu_path
 
 EPS_T = 1e-9  # s: events closer than this to a grid point are merged with it
 
@@ -69,7 +71,7 @@ class SegmentSchedule:
 
     def __init__(self, segments: list[Segment]):
         if not segments:
-            raise ValueError("a scenario needs at least one [[segment]] or a [drive_cycle]")
+            raise UserError("a scenario needs at least one [[segment]] or a [drive_cycle]")
         self.segments = segments
         self.i = 0
 
@@ -108,7 +110,7 @@ class A0Cycle:
     def __init__(self, t, a):
         self.t, self.a = np.asarray(t, float), np.asarray(a, float)
         if self.t.size < 1 or np.any(np.diff(self.t) < 0):
-            raise ValueError("drive cycle: time must be non-decreasing")
+            raise UserError("drive cycle: time must be non-decreasing")
 
     def _interval(self, t):
         return int(np.searchsorted(self.t, t + EPS_T, side="right")) - 1
@@ -171,61 +173,138 @@ class Scenario:
     rear_off_deck: bool = True
     tail: float = 0.5
     max_time: float = 120.0
-    fmu: Path = ROOT / "dist" / "VehicleBridge.fmu"
+    fmu: Path | None = None       # None: vbi.paths.fmu_path() (--fmu, VBI_FMU, the built one)
     description: str = ""
+    source: str = "scenario"      # where the settings came from, for error messages
 
 
-def _read_cycle(path: Path):
+KEYS = {"name": str, "description": str, "fmu": str, "parameters": dict, "segment": list,
+        "drive_cycle": dict, "output": dict, "stop": dict}
+SEGMENT_KEYS = ("a0", "until_speed", "until_position", "until_time")
+DRIVE_CYCLE_KEYS = ("file", "kind", "kp", "a_min", "a_max", "controller_dt")
+OUTPUT_KEYS = ("interval",)
+STOP_KEYS = ("rear_off_deck", "tail", "time", "max_time")
+
+
+def _read_cycle(path: Path, where: str):
+    """(header, data) of a drive-cycle CSV: a header row, then numbers; '#' lines skipped."""
+    if not path.is_file():
+        raise UserError(f"{where}: drive-cycle file {path} not found")
     with open(path, newline="") as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
-    header, data = rows[0], np.array(rows[1:], dtype=float)
-    return [h.strip() for h in header], data
+        rows = [(n, r) for n, r in enumerate(csv.reader(f), 1)
+                if r and not r[0].lstrip().startswith("#")]
+    if len(rows) < 3:
+        raise UserError(f"{path}: a drive cycle needs a header row and at least two rows")
+    header = [h.strip() for h in rows[0][1]]
+    data = []
+    for n, r in rows[1:]:
+        if len(r) != len(header):
+            raise UserError(f"{path}, line {n}: {len(r)} columns, the header has {len(header)}")
+        try:
+            data.append([float(c) for c in r])
+        except ValueError:
+            raise UserError(f"{path}, line {n}: {','.join(r)!r} is not all numbers") from None
+    data = np.array(data)
+    if not np.all(np.isfinite(data)):
+        raise UserError(f"{path}: contains a non-finite number")
+    return header, data
 
 
 def load(path: str | Path) -> Scenario:
+    """Reads and checks a scenario file; UserError names the file, the key and the value."""
     path = Path(path)
-    with open(path, "rb") as f:
-        d = tomllib.load(f)
-    known = {"name", "description", "fmu", "parameters", "segment", "drive_cycle", "output", "stop"}
-    unknown = set(d) - known
-    if unknown:
-        raise ValueError(f"{path}: unknown keys {sorted(unknown)}")
+    if not path.is_file():
+        raise UserError(f"scenario file {path} not found")
+    try:
+        with open(path, "rb") as f:
+            d = tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise UserError(f"{path}: not valid TOML: {e}") from None
+    check_keys(str(path), d, KEYS)
+    for k, typ in KEYS.items():
+        if k in d and not isinstance(d[k], typ):
+            kind = {str: "a string", dict: "a table [" + k + "]",
+                    list: "an array of tables [[" + k + "]]"}[typ]
+            raise UserError(f"{path}: {k} must be {kind}")
     if ("segment" in d) == ("drive_cycle" in d):
-        raise ValueError(f"{path}: give either [[segment]] tables or one [drive_cycle]")
+        raise UserError(f"{path}: give either [[segment]] tables or one [drive_cycle]")
     if "segment" in d:
         segs = []
-        for s in d["segment"]:
-            bad = set(s) - {"a0", "until_speed", "until_position", "until_time"}
-            if bad:
-                raise ValueError(f"{path}: segment keys {sorted(bad)} unknown")
-            segs.append(Segment(float(s["a0"]), *(float(s[k]) if k in s else None
-                                                  for k in ("until_speed", "until_position",
-                                                            "until_time"))))
+        for i, s in enumerate(d["segment"], 1):
+            where = f"{path}: [[segment]] {i}"
+            check_keys(where, s, SEGMENT_KEYS)
+            if "a0" not in s:
+                raise UserError(f"{where}: a0 (m/s2) is missing")
+            a0 = number(f"{where}: a0", s["a0"])
+            ends = {}
+            for k, lo in (("until_speed", 0.0), ("until_position", None), ("until_time", 0.0)):
+                if k in s:
+                    ends[k] = number(f"{where}: {k}", s[k], minimum=lo)
+            if a0 == 0.0 and "until_speed" in ends:
+                raise UserError(f"{where}: a0 = 0 never changes the speed, so until_speed is "
+                                "never reached; end it with until_position or until_time")
+            segs.append(Segment(a0, **ends))
+        for i, g in enumerate(segs[:-1], 1):
+            if g.until_speed is None and g.until_position is None and g.until_time is None:
+                raise UserError(f"{path}: [[segment]] {i} has no end (until_speed, "
+                                "until_position or until_time) but is not the last one")
         schedule = SegmentSchedule(segs)
     else:
         dc = d["drive_cycle"]
-        header, data = _read_cycle((path.parent / dc["file"]).resolve())
+        where = f"{path}: [drive_cycle]"
+        check_keys(where, dc, DRIVE_CYCLE_KEYS)
+        if "file" not in dc or not isinstance(dc["file"], str):
+            raise UserError(f"{where}: file = \"cycle.csv\" is missing (a path relative to "
+                            "the scenario file)")
         kind = dc.get("kind", "a0")
+        if kind not in ("a0", "speed"):
+            raise UserError(f"{where}: kind = {kind!r}: allowed 'a0' (a0(t)) or 'speed' "
+                            "(target speed v(t))")
+        cycle = (path.parent / dc["file"]).resolve()
+        header, data = _read_cycle(cycle, where)
+        want = ["time", "a0" if kind == "a0" else "v"]
+        if header[:2] != want or len(header) != 2:
+            raise UserError(f"{cycle}: header {','.join(header)!r}; kind = {kind!r} needs the "
+                            f"columns {','.join(want)}")
+        if np.any(np.diff(data[:, 0]) < 0) or data[0, 0] < 0:
+            raise UserError(f"{cycle}: time must start at >= 0 and not decrease")
         if kind == "a0":
             schedule = A0Cycle(data[:, 0], data[:, 1])
-        elif kind == "speed":
-            schedule = SpeedCycle(data[:, 0], data[:, 1], kp=float(dc.get("kp", 1.0)),
-                                  a_min=float(dc.get("a_min", -6.0)),
-                                  a_max=float(dc.get("a_max", 3.0)),
-                                  controller_dt=float(dc.get("controller_dt", 0.01)))
         else:
-            raise ValueError(f"{path}: drive_cycle.kind must be 'a0' or 'speed'")
+            if np.any(data[:, 1] < 0):
+                raise UserError(f"{cycle}: a target speed v < 0 (the vehicle never reverses)")
+            kw = {}
+            for k, lo, hi in (("kp", 0.0, None), ("a_min", None, 0.0), ("a_max", 0.0, None),
+                              ("controller_dt", 0.0, None)):
+                if k in dc:
+                    kw[k] = number(f"{where}: {k}", dc[k], minimum=lo, maximum=hi,
+                                   exclusive_min=lo is not None, exclusive_max=hi is not None)
+            schedule = SpeedCycle(data[:, 0], data[:, 1], **kw)
     out, stop = d.get("output", {}), d.get("stop", {})
-    fmu = Path(d["fmu"]) if "fmu" in d else ROOT / "dist" / "VehicleBridge.fmu"
-    if not fmu.is_absolute():
-        fmu = ROOT / fmu
+    check_keys(f"{path}: [output]", out, OUTPUT_KEYS)
+    check_keys(f"{path}: [stop]", stop, STOP_KEYS)
+    interval = number(f"{path}: [output] interval", out.get("interval", 1e-3), minimum=0.0,
+                      exclusive_min=True)
+    stop_time = (number(f"{path}: [stop] time", stop["time"], minimum=0.0, exclusive_min=True)
+                 if "time" in stop else None)
+    rear = stop.get("rear_off_deck", "time" not in stop)
+    if not isinstance(rear, bool):
+        raise UserError(f"{path}: [stop] rear_off_deck = {rear!r}: needs true or false")
+    if stop_time is None and not rear:
+        raise UserError(f"{path}: [stop] needs time = ... or rear_off_deck = true")
+    tail = number(f"{path}: [stop] tail", stop.get("tail", 0.5), minimum=0.0)
+    max_time = number(f"{path}: [stop] max_time", stop.get("max_time", 120.0), minimum=0.0,
+                      exclusive_min=True)
+    fmu = None
+    if "fmu" in d:
+        fmu = Path(d["fmu"])
+        if not fmu.is_absolute():
+            fmu = path.parent / fmu
     return Scenario(
         name=d.get("name", path.stem), parameters=dict(d.get("parameters", {})),
-        schedule=schedule, interval=float(out.get("interval", 1e-3)),
-        stop_time=float(stop["time"]) if "time" in stop else None,
-        rear_off_deck=bool(stop.get("rear_off_deck", "time" not in stop)),
-        tail=float(stop.get("tail", 0.5)), max_time=float(stop.get("max_time", 120.0)),
-        fmu=fmu, description=d.get("description", ""),
+        schedule=schedule, interval=interval, stop_time=stop_time, rear_off_deck=rear,
+        tail=tail, max_time=max_time, fmu=fmu, description=d.get("description", ""),
+        source=str(path),
     )
 
 
@@ -235,26 +314,27 @@ class Result:
     data: np.ndarray          # one row per communication point
     events: list[tuple[float, str]]
     parameters: dict
+    units: dict = dataclasses.field(default_factory=dict)  # column -> unit
 
     def __getitem__(self, name):
         return self.data[:, self.names.index(name)]
 
-    def write_csv(self, path: Path) -> None:
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(self.names)
-            for row in self.data:
-                w.writerow([repr(float(x)) for x in row])
+    def write_csv(self, path: Path, settings: dict | None = None) -> Path:
+        """<path> and its sidecar <path>.json (units, settings, events); returns the JSON's path."""
+        from .output import write_table
+        return write_table(path, self.names, self.data, self.units,
+                           {**(settings or {}), "events": [{"time": t, "what": m}
+                                                           for t, m in self.events]})
 
 
-def _param(scn: Scenario, model: Model, name: str):
-    return scn.parameters.get(name, model.start(name))
+def _param(params: dict, model: Model, name: str):
+    return params.get(name, model.start(name))
 
 
 def run(scn: Scenario, model: Model | None = None, progress: bool = True) -> Result:
     """Runs the scenario; returns every output at every communication point."""
     own = model is None
-    model = model or Model(scn.fmu)
+    model = model or Model(scn.fmu if scn.fmu is not None else fmu_path())
     try:
         return _run(scn, model, progress)
     finally:
@@ -265,8 +345,10 @@ def run(scn: Scenario, model: Model | None = None, progress: bool = True) -> Res
 def _run(scn: Scenario, model: Model, progress: bool) -> Result:
     from tqdm import tqdm
 
-    deck = float(_param(scn, model, "bridge.nSpans")) * float(_param(scn, model, "bridge.spanLength"))
-    wheelbase = float(_param(scn, model, "vehicle.D1")) + float(_param(scn, model, "vehicle.D2"))
+    # checked before the exit event is placed from them (an Integer must be an integer)
+    params = model.check_start_values(scn.parameters, f"{scn.source}: [parameters]")
+    deck = _param(params, model, "bridge.nSpans") * _param(params, model, "bridge.spanLength")
+    wheelbase = _param(params, model, "vehicle.D1") + _param(params, model, "vehicle.D2")
     x_rear_off = deck + wheelbase
     events: list[tuple[float, str]] = []
     stop_at = scn.stop_time if scn.stop_time is not None else scn.max_time
@@ -274,7 +356,7 @@ def _run(scn: Scenario, model: Model, progress: bool) -> Result:
     rows = []
     sched = scn.schedule
     with Slave(model, scn.name) as sl:
-        sl.initialize(scn.parameters)
+        sl.initialize(params)
         ix, iv = sl.out_names.index("vehicle.x"), sl.out_names.index("vehicle.v")
         y = sl.outputs()
         a, s = sched.command(0.0, y[ix], y[iv])
@@ -328,5 +410,11 @@ def _run(scn: Scenario, model: Model, progress: bool) -> Result:
         if not rear_done and scn.stop_time is None:
             events.append((t, f"max_time = {scn.max_time:g} s reached before the rear axle "
                               "left the deck"))
-    return Result(["time", "a0"] + list(model.outputs), np.array(rows), events,
-                  dict(scn.parameters))
+    names = ["time", "a0"] + list(model.outputs)
+    data = np.array(rows)
+    units = {"time": "s", "a0": "m/s2", **{n: model.unit(n) for n in model.outputs}}
+    if isinstance(sched, SpeedCycle):  # the target speed, for plots and comparisons
+        names.append("v_ref")
+        data = np.column_stack([data, [sched.v_ref(t) for t in data[:, 0]]])
+        units["v_ref"] = "m/s"
+    return Result(names, data, events, dict(params), units)

@@ -1,5 +1,5 @@
-"""The braking laws shared by the Python controllers (scripts/controllers.py) and the controller
-FMU (scripts/vbi/brake_controller_fmu.py). Pure Python, no dependencies (it is packed into the
+"""The braking laws shared by the Python controllers (vbi.controllers) and the controller
+FMU (vbi/brake_controller_fmu.py). Pure Python, no dependencies (it is packed into the
 controller FMU).
 
 Stop at a target position, with a deceleration limit a_max and a jerk limit j_max:

@@ -1,9 +1,5 @@
-#!/usr/bin/env python3
-"""A small co-simulation master: the bridge FMU (dist/VehicleBridge.fmu) coupled to a braking
-controller FMU (pythonfmu, scripts/vbi/brake_controller_fmu.py) with step rejection.
-
-    .venv/bin/python scripts/cosim_master.py [--x-target 100] [--v0 20] [--step 0.01]
-                                             [--no-rollback] [--out docs/figures]
+"""A small co-simulation master: the bridge FMU coupled to a braking controller FMU (pythonfmu,
+vbi/brake_controller_fmu.py) with step rejection.
 
 Gauss-Seidel per macro step [t, t + H]: the bridge steps with the controller's a0 (and its
 slope, fmi2SetRealInputDerivatives), then the controller reads vehicle.x, vehicle.v at t + H and
@@ -15,7 +11,7 @@ at constant speed). Then the master returns to its grid of multiples of H.
 """
 from __future__ import annotations
 
-import argparse
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -24,16 +20,17 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from vbi.fmu import ROOT, Model, Slave  # noqa: E402
+from .fmu import Model, Slave
 
-CONTROLLER_SRC = ROOT / "scripts" / "vbi" / "brake_controller_fmu.py"
-LAW_SRC = ROOT / "scripts" / "vbi" / "braking_law.py"
-CONTROLLER_FMU = ROOT / "out" / "controller" / "BrakeController.fmu"
+HERE = Path(__file__).resolve().parent
+CONTROLLER_SRC = HERE / "brake_controller_fmu.py"
+LAW_SRC = HERE / "braking_law.py"
+CONTROLLER_FMU = Path("out") / "controller" / "BrakeController.fmu"
 
 
 def build_controller(dest: Path = CONTROLLER_FMU, force: bool = False) -> Path:
     """Builds the controller FMU with pythonfmu (offline) unless it is up to date."""
+    dest = Path(dest)
     newest = max(CONTROLLER_SRC.stat().st_mtime, LAW_SRC.stat().st_mtime)
     if force or not dest.is_file() or dest.stat().st_mtime < newest:
         dest.parent.mkdir(parents=True, exist_ok=True)
@@ -73,7 +70,6 @@ class Controller:
     def close(self):
         self.fmu.terminate()
         self.fmu.freeInstance()
-        import shutil
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
@@ -146,41 +142,3 @@ def run(model: Model, controller_fmu: Path, v0=20.0, x_target=100.0, a_brake=3.0
     out["rejected"] = rejected
     out["steps"] = taken
     return out
-
-
-def main(argv):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--fmu", type=Path, default=ROOT / "dist" / "VehicleBridge.fmu")
-    ap.add_argument("--controller", type=Path, default=CONTROLLER_FMU)
-    ap.add_argument("--x-target", type=float, default=100.0)
-    ap.add_argument("--v0", type=float, default=20.0)
-    ap.add_argument("--step", type=float, default=0.01, help="macro step H (s)")
-    ap.add_argument("--no-rollback", action="store_true")
-    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "figures")
-    args = ap.parse_args(argv)
-    ctl_fmu = build_controller(args.controller)
-    model = Model(args.fmu)
-    try:
-        res = run(model, ctl_fmu, v0=args.v0, x_target=args.x_target, H=args.step,
-                  rollback=not args.no_rollback)
-    finally:
-        model.close()
-    err = res["vehicle.x"][-1] - args.x_target
-    i_ev = int(np.argmax(res["slope"] < 0)) if np.any(res["slope"] < 0) else None
-    t_ev = res["time"][i_ev] if i_ev is not None else float("nan")
-    print(f"cosim_master: controller FMU {ctl_fmu} (pythonfmu), macro step {args.step:g} s, "
-          f"rollback {'on' if not args.no_rollback else 'off'}")
-    for t, h, g in res["rejected"]:
-        print(f"  rejected step at t = {t:.6f} s, h = {h:.6g} s (indicator after {g:+.3e} m); retaken")
-    print(f"  braking starts at t = {t_ev:.9f} s; stopped at x = {res['vehicle.x'][-1]:.9f} m "
-          f"(error {err * 1e3:+.6f} mm)")
-    from controllers import plot
-    plot(res, f"Co-simulation: bridge FMU + pythonfmu controller FMU, macro step {args.step:g} s "
-              f"(stop error {err * 1e3:+.3f} mm)", args.out / "cosim_master.png",
-         x_target=args.x_target)
-    print(f"cosim_master: wrote {args.out / 'cosim_master.png'}")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))

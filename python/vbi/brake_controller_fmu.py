@@ -1,8 +1,9 @@
 """A braking controller as an FMI 2.0 Co-Simulation FMU of its own (pythonfmu).
 
-Build (scripts/cosim_master.py does it when the FMU is missing or older than this file):
+Build (vbi.cosim.build_controller, i.e. `vbi cosim`, does it when the FMU is missing or older
+than this file); it is not imported by the package (in the FMU, braking_law is top-level):
 
-    .venv/bin/pythonfmu build -f scripts/vbi/brake_controller_fmu.py scripts/vbi/braking_law.py \
+    .venv/bin/pythonfmu build -f python/vbi/brake_controller_fmu.py python/vbi/braking_law.py \
         --handle-state -d out/controller
 
 Inputs vehicle_x, vehicle_v (the bridge FMU's vehicle.x, vehicle.v: pythonfmu names cannot

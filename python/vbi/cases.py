@@ -1,9 +1,11 @@
-"""The paper's validation cases (Ju & Lin 2007, section 5) and their closed-form kinematics.
+"""The paper's validation cases (Ju & Lin 2007, section 5), read from their scenario files
+(scenarios/ex1_case1.toml ... ex2_case3.toml, the one definition the Rust side reads too), and
+their closed-form kinematics.
 
-Used by run_example.py and by the Python tests. Each case: a bridge (FMU start values), an
-initial speed v0 and an averaged acceleration a0 held until the speed reaches v_target, then 0.
-Each runs from t = 0 (front wheel at x = 0) until the rear axle has left the deck
-(x - D > deck length), plus 0.5 s, as the model contract (shared spec) fixes.
+A paper case is a scenario of one form: [parameters] with vehicle.v0 (the bridge start values
+besides), two segments (a0 until_speed = v_target, then a0 = 0) and [stop] rear_off_deck with a
+tail. From t = 0 (front wheel at x = 0) until the rear axle has left the deck (x - D > deck
+length), plus the tail, as the model contract fixes.
 
 The averaged motion is prescribed (contract, "Braking and acceleration"), so x(t) and v(t) are
 known in closed form:
@@ -16,9 +18,15 @@ with t_a = (v_target - v0) / a0.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+from pathlib import Path
 
 import numpy as np
+
+from . import scenario as scn_mod
+from .errors import UserError
+from .paths import scenarios_dir
 
 # The contract's defaults (the paper's example 2) that the kinematics depend on.
 DEFAULTS = {
@@ -31,20 +39,24 @@ DEFAULTS = {
     "vehicle.m2": 1e3,
     "vehicle.m3": 18e3,
     "g": 9.81,
+    "sensor[1].x": 20.0,
+    "sensor[2].x": 60.0,
+    "sensor[3].x": 100.0,
+    "sensor[4].x": 120.0,
 }
-
-TAIL = 0.5  # s after the rear axle has left the deck
 
 
 @dataclasses.dataclass(frozen=True)
 class Case:
-    """One validation case. `bridge` holds the start values that differ from the defaults."""
+    """One validation case. `bridge` holds the start values other than vehicle.v0."""
 
     name: str
     bridge: dict
     v0: float
     a0: float
     v_target: float
+    tail: float = 0.5
+    description: str = ""
 
     # --- parameters, defaults overridden by the case -------------------------------------
     def param(self, name: str) -> float:
@@ -100,8 +112,8 @@ class Case:
 
     @property
     def t_end(self) -> float:
-        """End of the case: the rear axle has left the deck, plus 0.5 s."""
-        return self.t_rear_leaves + TAIL
+        """End of the case: the rear axle has left the deck, plus the tail (0.5 s)."""
+        return self.t_rear_leaves + self.tail
 
     # --- the FMU input ---------------------------------------------------------------------
     def input_table(self):
@@ -127,28 +139,59 @@ class Case:
     def total_mass(self) -> float:
         return sum(self.param(n) for n in ("vehicle.m1", "vehicle.m2", "vehicle.m3"))
 
+    def midspan_sensors(self) -> list[tuple[str, float, float]]:
+        """(sensor, span start x, span end x) for every sensor at the centre of a span."""
+        span, n = self.param("bridge.spanLength"), int(self.param("bridge.nSpans"))
+        out = []
+        for k in range(1, 5):
+            x = self.param(f"sensor[{k}].x")
+            j = math.floor(x / span)
+            if j < n and math.isclose(x, (j + 0.5) * span, abs_tol=1e-9):
+                out.append((f"sensor[{k}]", j * span, (j + 1) * span))
+        return out
 
-# ex1: one 40 m span on 10 m piers. Its sensors are moved onto the 40 m deck (the defaults,
-# 20/60/100/120 m, are for example 2's 120 m deck): midspan 20 m, quarter points, the far end.
-EX1_BRIDGE = {
-    "bridge.nSpans": 1,
-    "bridge.pierHeight": 10.0,
-    "sensor[1].x": 20.0,
-    "sensor[2].x": 10.0,
-    "sensor[3].x": 30.0,
-    "sensor[4].x": 40.0,
-}
 
-CASES = {
-    "ex1_case1": Case("ex1_case1", EX1_BRIDGE, v0=30.0, a0=5.0, v_target=40.0),
-    "ex1_case2": Case("ex1_case2", EX1_BRIDGE, v0=30.0, a0=2.0, v_target=40.0),
-    "ex2_case1": Case("ex2_case1", {}, v0=30.0, a0=5.0, v_target=45.0),
-    "ex2_case2": Case("ex2_case2", {}, v0=30.0, a0=2.0, v_target=45.0),
-    "ex2_case3": Case("ex2_case3", {}, v0=40.0, a0=-5.0, v_target=30.0),
-}
+def case_from_scenario(path: Path) -> Case:
+    """The Case of a paper-form scenario file (see the module doc); UserError otherwise."""
+    scn = scn_mod.load(path)
+    segs = getattr(scn.schedule, "segments", None)
+    form = (segs is not None and len(segs) == 2 and segs[0].until_speed is not None
+            and segs[0].until_position is None and segs[0].until_time is None
+            and segs[1].a0 == 0.0 and "vehicle.v0" in scn.parameters
+            and scn.rear_off_deck and scn.stop_time is None)
+    if not form:
+        raise UserError(f"{path}: not a paper case (vehicle.v0, a0 until_speed, then a0 = 0, "
+                        "stop rear_off_deck)")
+    params = dict(scn.parameters)
+    v0 = float(params.pop("vehicle.v0"))
+    return Case(scn.name, params, v0=v0, a0=segs[0].a0, v_target=segs[0].until_speed,
+                tail=scn.tail, description=scn.description)
 
-# Sensors at a span's midspan, per example: (sensor name, span start x, span end x) (m).
-MIDSPAN_SENSORS = {
-    "ex1": [("sensor[1]", 0.0, 40.0)],
-    "ex2": [("sensor[1]", 0.0, 40.0), ("sensor[2]", 40.0, 80.0), ("sensor[3]", 80.0, 120.0)],
-}
+
+@functools.lru_cache(maxsize=None)
+def _load(folder: str) -> dict:
+    files = sorted(Path(folder).glob("ex*_case*.toml"))
+    if not files:
+        raise UserError(f"no paper case files (ex*_case*.toml) in {folder}")
+    return {c.name: c for c in map(case_from_scenario, files)}
+
+
+def paper_cases() -> dict[str, Case]:
+    """name -> Case, from the scenario files (read once per process)."""
+    return _load(str(scenarios_dir().resolve()))
+
+
+def case_file(name: str) -> Path:
+    return scenarios_dir() / f"{name}.toml"
+
+
+def __getattr__(name):
+    # CASES and MIDSPAN_SENSORS (per example: ex1, ex2) are read from the files when first used
+    if name == "CASES":
+        return paper_cases()
+    if name == "MIDSPAN_SENSORS":
+        out = {}
+        for c in paper_cases().values():
+            out.setdefault(c.name.split("_")[0], c.midspan_sensors())
+        return out
+    raise AttributeError(name)

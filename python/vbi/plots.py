@@ -1,0 +1,167 @@
+"""Plots of a scenario run (vbi simulate) and of a paper case (vbi cases NAME): every axis with
+quantity and unit, events drawn and named, contact forces and pier base shears shown through the
+moving average that the contract asks for (the raw signals carry the ~1 kHz wheel modes)."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .sweep import centred_average  # noqa: E402
+
+FILTER = 0.02  # s: the window of the moving averages (contact forces, pier shears)
+plt.rcParams.update({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10,
+                     "legend.fontsize": 9})
+
+
+def event_label(message: str) -> str:
+    """A short name of a runner event for the plot ('a0 -> 0', 'rear axle off deck', ...)."""
+    m = re.search(r"now a0 = (\S+)", message)
+    if m:
+        return f"a0 → {m.group(1)} m/s²"
+    if message.startswith("rear axle"):
+        return "rear axle leaves deck"
+    return message.split(";")[0][:30]
+
+
+def mark_events(axes, events, label_axes=None) -> None:
+    """Dashed lines at the event times on every axis; named on `label_axes` (default the
+    first)."""
+    for a in axes:
+        for te, _ in events:
+            a.axvline(te, color="0.45", ls="--", lw=0.8)
+        a.grid(True, lw=0.3)
+    for a in (label_axes or axes[:1]):
+        for te, msg in events:
+            a.annotate(event_label(msg), (te, 0.98), xycoords=("data", "axes fraction"),
+                       rotation=90, ha="right", va="top", fontsize=8, color="0.3")
+
+
+def scenario_plots(res, sensors: dict, name: str, out: Path) -> list[Path]:
+    """<out>/<name>_deck.png and <out>/<name>_vehicle.png."""
+    t = res["time"]
+    paths = []
+    fig, ax = plt.subplots(3, 1, figsize=(11, 10), sharex=True)
+    for k, x in sensors.items():
+        ax[0].plot(t, res[f"{k}.w"] * 1e3, lw=0.8, label=f"{k}.w (x = {x:g} m)")
+        ax[1].plot(t, res[f"{k}.u"] * 1e3, lw=0.8, label=f"{k}.u (x = {x:g} m)")
+    ax[0].set_ylabel("w (mm, up +)")
+    ax[0].set_title("Deck vertical displacement at the sensors")
+    ax[1].set_ylabel("u (mm, +X)")
+    ax[1].set_title("Deck longitudinal displacement at the sensors")
+    for k in range(1, 10):
+        n = f"pier[{k}].V"
+        if n in res.names and np.any(res[n] != 0.0):
+            ax[2].plot(t, centred_average(t, res[n], FILTER) / 1e3, lw=0.9, label=n)
+    ax[2].set_ylabel("V (kN, +X)")
+    ax[2].set_title(f"Pier base shear, {FILTER * 1e3:g} ms centred moving average "
+                    "(the raw signal carries the ~1 kHz wheel modes)")
+    ax[2].set_xlabel("t (s)")
+    mark_events(ax, res.events)
+    for a in ax:
+        a.legend(ncol=2)
+    fig.suptitle(f"{name}: bridge (dashed: events)", fontsize=13)
+    fig.tight_layout()
+    paths.append(out / f"{name}_deck.png")
+    fig.savefig(paths[-1], dpi=100)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(3, 2, figsize=(13, 10), sharex=True)
+    a = axes.ravel()
+    a[0].plot(t, res["vehicle.v3"] * 1e3, lw=0.8, color="C3")
+    a[0].set_title("Body vertical displacement v3 (up +)")
+    a[0].set_ylabel("v3 (mm)")
+    a[1].plot(t, res["vehicle.phi"] * 1e3, lw=0.8, color="C4")
+    a[1].set_title("Body pitch phi (nose-up +)")
+    a[1].set_ylabel("phi (mrad)")
+    a[2].plot(t, res["vehicle.u3"] * 1e3, lw=0.8, color="C5")
+    a[2].set_title("Body surge u3, relative to the averaged motion (+X)")
+    a[2].set_ylabel("u3 (mm)")
+    for n in ("contact.R1", "contact.R2"):
+        a[3].plot(t, centred_average(t, res[n], FILTER) / 1e3, lw=0.8, label=n)
+    a[3].set_title(f"Vertical contact forces, {FILTER * 1e3:g} ms average (compression +)")
+    a[3].set_ylabel("R (kN)")
+    a[3].legend()
+    for n in ("contact.R1x", "contact.R2x"):
+        a[4].plot(t, centred_average(t, res[n], FILTER) / 1e3, lw=0.8, label=n)
+    a[4].set_title(f"Longitudinal wheel forces on the road, {FILTER * 1e3:g} ms average (+X)")
+    a[4].set_ylabel("Rx (kN)")
+    a[4].legend()
+    a[5].plot(t, res["vehicle.v"], lw=1.0, color="C0", label="v (vehicle)")
+    if "v_ref" in res.names:
+        a[5].plot(t, res["v_ref"], lw=1.0, color="k", ls="--", label="v_ref (target speed)")
+    a[5].set_ylabel("v (m/s)", color="C0")
+    a[5].set_title("Speed, position (front axle) and a0")
+    a[5].legend(loc="lower left")
+    tw = a[5].twinx()
+    tw.plot(t, res["vehicle.x"], lw=0.9, color="C1")
+    tw.set_ylabel("x (m)", color="C1")
+    tw2 = a[5].twinx()
+    tw2.spines["right"].set_position(("axes", 1.14))
+    tw2.plot(t, res["a0"], lw=0.8, color="C2", ls="-.")
+    tw2.set_ylabel("a0 (m/s²)", color="C2")
+    mark_events(a, res.events)
+    for ax_ in axes[-1]:
+        ax_.set_xlabel("t (s)")
+    fig.suptitle(f"{name}: vehicle (dashed: events)", fontsize=13)
+    fig.tight_layout()
+    paths.append(out / f"{name}_vehicle.png")
+    fig.savefig(paths[-1], dpi=100)
+    plt.close(fig)
+    return paths
+
+
+def case_plot(result, case, sensors: dict[str, float], path: Path) -> None:
+    """One figure of a paper case run with fmpy.simulate_fmu (structured array `result`)."""
+    t = result["time"]
+    fig, axes = plt.subplots(4, 2, figsize=(13, 13), sharex=True)
+    ax = axes.ravel()
+    for name in ("sensor[1].w", "sensor[2].w"):
+        key = name[: -len(".w")]
+        ax[0].plot(t, result[name] * 1e3, lw=0.9, label=f"{key}.w, x = {sensors[key]:g} m")
+    ax[0].set_title("Deck vertical displacement (up +)")
+    ax[0].set_ylabel("w (mm)")
+    ax[0].legend()
+    ax[1].plot(t, result["sensor[2].u"] * 1e3, lw=0.9, color="C2")
+    ax[1].set_title(f"Deck longitudinal displacement at x = {sensors['sensor[2]']:g} m (+X)")
+    ax[1].set_ylabel("u (mm)")
+    ax[2].plot(t, result["vehicle.v3"] * 1e3, lw=0.9, color="C3")
+    ax[2].set_title("Body vertical displacement v3 (up +)")
+    ax[2].set_ylabel("v3 (mm)")
+    ax[3].plot(t, result["vehicle.phi"] * 1e3, lw=0.9, color="C4")
+    ax[3].set_title("Body pitch phi (nose-up +)")
+    ax[3].set_ylabel("phi (mrad)")
+    ax[4].plot(t, result["vehicle.u3"] * 1e3, lw=0.9, color="C5")
+    ax[4].set_title("Body surge u3, relative to the averaged motion (+X)")
+    ax[4].set_ylabel("u3 (mm)")
+    ax[5].plot(t, result["vehicle.v"], lw=0.9, color="C6")
+    ax[5].set_title("Speed v")
+    ax[5].set_ylabel("v (m/s)")
+    for name in ("contact.R1", "contact.R2"):
+        ax[6].plot(t, centred_average(t, result[name], FILTER) / 1e3, lw=0.9, label=name)
+    ax[6].set_title(f"Vertical contact forces, {FILTER * 1e3:g} ms average (compr. +)")
+    ax[6].set_ylabel("R (kN)")
+    ax[6].legend()
+    for name in ("contact.R1x", "contact.R2x"):
+        ax[7].plot(t, centred_average(t, result[name], FILTER) / 1e3, lw=0.9, label=name)
+    ax[7].set_title(f"Longitudinal wheel forces on the road, {FILTER * 1e3:g} ms average (+X)")
+    ax[7].set_ylabel("Rx (kN)")
+    ax[7].legend()
+    events = []
+    if case.t_accel_end < case.t_end:
+        events.append((case.t_accel_end, "now a0 = 0"))
+    events.append((case.t_rear_leaves, "rear axle leaves the deck"))
+    mark_events(ax, events, label_axes=[ax[0], ax[1]])
+    for a in axes[-1]:
+        a.set_xlabel("t (s)")
+    fig.suptitle(f"{case.name}: v0 = {case.v0:g} m/s, a0 = {case.a0:g} m/s² until "
+                 f"v = {case.v_target:g} m/s, {case.deck_length:g} m deck", fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
