@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
 import warnings
@@ -285,7 +286,7 @@ def cmd_figures(args) -> int:
         model.close()
     for ex, case, ch, d, peak in rows:
         print(f"  {case:<10} {ch:<12} peak {peak:.4e}   max diff / peak {100 * d:7.3f} %")
-    write_doc(doc, rows, paths, semi.resolve(), args.semi_dt)
+    write_doc(doc, rows, paths, semi, args.semi_dt)
     print(f"vbi figures: wrote {', '.join(str(p) for p in paths)}, {doc}")
     return 0
 
@@ -316,7 +317,8 @@ def cmd_controller(args) -> int:
         v0 = 20.0 if args.v0 is None else args.v0
         a_max = 6.0 if args.a_max is None else args.a_max
         j_max = 5.0 if args.j_max is None else args.j_max
-        for w in C.check_stop(args.x_target, v0, args.a_brake, a_max, j_max, args.dt):
+        unreachable = C.check_stop(args.x_target, v0, args.a_brake, a_max, j_max, args.dt)
+        for w in unreachable:
             warn("controller", w)
         model = _model(args)
         try:
@@ -339,7 +341,8 @@ def cmd_controller(args) -> int:
             warn("controller", f"the stop missed the target by {err:+.3f} m")
         png = out / "controller_stop.png"
         C.plot(res, f"Stop at x = {args.x_target:g} m from {v0:g} m/s (error {err * 1e3:+.2f} "
-                    f"mm; a_max {a_max:g} m/s², j_max {j_max:g} m/s³, control step {args.dt:g} s)",
+                    f"mm{'; unreachable within the limits' if unreachable else ''}; a_max "
+                    f"{a_max:g} m/s², j_max {j_max:g} m/s³, control step {args.dt:g} s)",
                png, x_target=args.x_target, t_event=ctl.t_event, a_limits=(-a_max,))
     else:
         v0 = 30.0 if args.v0 is None else args.v0
@@ -417,8 +420,22 @@ def cmd_cosim(args) -> int:
 
 
 # --- the parser ----------------------------------------------------------------------------
-class Formatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
-    pass
+class Formatter(argparse.HelpFormatter):
+    """Wrapped texts; an option's default appended when it has one worth showing."""
+
+    def _get_help_string(self, action):
+        h = action.help or ""
+        if ("default" not in h and action.default not in (None, False, argparse.SUPPRESS)
+                and action.option_strings):
+            d = action.default
+            d = ",".join(f"{x:g}" if isinstance(x, float) else str(x) for x in d) \
+                if isinstance(d, list) else (f"{d:g}" if isinstance(d, float) else d)
+            h += f" (default: {d})"
+        return h
+
+
+class TopFormatter(Formatter, argparse.RawDescriptionHelpFormatter):
+    """The top level keeps its example lines as written."""
 
 
 class Parser(argparse.ArgumentParser):
@@ -437,9 +454,10 @@ def build_parser() -> argparse.ArgumentParser:
     quiet.add_argument("--quiet", action="store_true", help="no progress bar")
 
     ap = Parser(
-        prog="vbi", formatter_class=Formatter,
-        description="Studies with the VehicleBridge FMU (FMI 2.0 Co-Simulation): scenarios, the "
-                    "paper's cases and figures, parameter sweeps, braking controllers.",
+        prog="vbi", formatter_class=TopFormatter,
+        description="Studies with the VehicleBridge FMU (FMI 2.0 Co-Simulation): scenarios,\n"
+                    "the paper's cases and figures, parameter sweeps, braking controllers.\n"
+                    "vbi COMMAND --help lists the options of each command.",
         epilog="examples:\n"
                "  vbi cases                                  list the paper's cases\n"
                "  vbi cases ex2_case3                        simulate one (fmpy.simulate_fmu)\n"
@@ -447,8 +465,8 @@ def build_parser() -> argparse.ArgumentParser:
                "  vbi sweep --serial --v0 20,30 --decel 4    DAF table and heat maps\n"
                "  vbi controller stop --x-target 100 --v0 20\n"
                "  vbi cosim --step 0.01\n"
-               "Outputs go under ./out/ unless --out says otherwise; every CSV has a sidecar "
-               ".json with its units and settings.")
+               "Outputs go under ./out/ unless --out says otherwise; every CSV has a sidecar\n"
+               ".json with its units and settings. Exit status 2: a mistake in the input.")
     ap.add_argument("--version", action="version", version=f"vbi {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
@@ -622,6 +640,9 @@ def main(argv: list[str] | None = None) -> int:
         of = f" of {e.context}" if getattr(e, "context", "") else ""
         print(f"vbi {name}: error: the FMU refused the settings{of} ({e.function} failed)\n"
               f"  cause: {cause}", file=sys.stderr)
+    except BrokenPipeError:  # output piped into head & co.: not an error of the input
+        sys.stderr = open(os.devnull, "w")
+        return 0
     except OSError as e:  # a file or folder that cannot be read or written
         if args.debug:
             raise

@@ -145,7 +145,8 @@ def plot(res, title, path, x_target=None, v_ref=None, t_event=None, a_limits=Non
     if a_limits is not None:
         for a in a_limits:
             ax[2].axhline(a, color="0.4", ls=":", lw=0.8)
-        ax[2].plot([], [], color="0.4", ls=":", lw=0.8, label="±a_max")
+        ax[2].plot([], [], color="0.4", ls=":", lw=0.8,
+                   label="±a_max" if len(a_limits) == 2 else "-a_max (limit)")
     ax[2].set_ylabel("a0 (m/s²)")
     ax[2].legend(fontsize=9)
     for k, c in ((1, "C0"), (2, "C1"), (3, "C2")):

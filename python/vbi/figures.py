@@ -27,8 +27,14 @@ from .fmu import Model  # noqa: E402
 SEMI_DT = 2e-5  # s: validation_study's default --semi-dt (src/bin/validation_study.rs)
 
 
+def seconds(dt: float) -> str:
+    """2e-05 -> '2e-5', 0.001 -> '0.001' (as the docs write time steps)."""
+    m, e = f"{dt:e}".split("e")
+    return f"{dt:g}" if dt >= 1e-3 else f"{float(m):g}e{int(e)}"
+
+
 def semi_label(semi_dt: float) -> str:
-    return f"semi-theoretical (Rust core, 20 el./span, dt = {semi_dt:g} s)"
+    return f"semi-theoretical (Rust core, 20 el./span, dt = {seconds(semi_dt)} s)"
 
 CASES = {
     "ex1": [("ex1_case1", "ex1-1", "case 1: a0 = +5 m/s², 30 → 40 m/s"),
@@ -104,11 +110,12 @@ def run_example(ex: str, model: Model, semi_dir: Path, fig_path: Path,
     # one legend for the figure, above the panels (inside one it hid the curves)
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="upper center", ncol=2, fontsize=10,
-               bbox_to_anchor=(0.5, 0.975))
+               bbox_to_anchor=(0.5, 0.965))
     name = "Fig. 5, example 1 (one 40 m span, 10 m piers)" if ex == "ex1" else \
         "Fig. 7, example 2 (three 40 m spans, 15 m piers)"
-    fig.suptitle(f"{name}: FE scheme through the FMU vs the semi-theoretical scheme", fontsize=13)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.suptitle(f"{name}: FE scheme through the FMU vs the semi-theoretical scheme", fontsize=13,
+                 y=0.995)
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     fig_path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(fig_path, dpi=90)
     plt.close(fig)
@@ -124,7 +131,7 @@ def write_doc(path: Path, rows: list[tuple], figure_paths: list[Path], semi_dir:
         "7 of Ju & Lin (2007): the FE scheme of section 4 through `dist/VehicleBridge.fmu` (the",
         "scenario files `scenarios/ex*_case*.toml`, 6 elements per span, dt = 1 ms), dashed, over",
         "the semi-theoretical scheme of sections 2-3 run by the Rust core (20 elements per span,",
-        f"dt = {semi_dt:g} s, fixed-point iteration of the contact forces; `{semi_dir}/<case>_semi.csv`",
+        f"dt = {seconds(semi_dt)} s, fixed-point iteration of the contact forces; `{semi_dir}/<case>_semi.csv`",
         "from `target/release/validation_study`), solid grey.",
         "",
         "Difference of a curve: max over t of |FE(t) - semi(t)| divided by max over t of |semi(t)|,",

@@ -49,7 +49,10 @@ class Model:
 
     def __init__(self, fmu: str | Path, unzipdir: str | None = None):
         self.fmu = str(fmu)
-        self.md = read_model_description(self.fmu, validate=False)
+        try:
+            self.md = read_model_description(self.fmu, validate=False)
+        except Exception as e:  # not a zip, no modelDescription.xml, broken XML, ...
+            raise UserError(f"{fmu}: not a readable FMU ({type(e).__name__}: {e})") from None
         self._own_dir = unzipdir is None
         self.unzipdir = unzipdir or extract(self.fmu, unzipdir=tempfile.mkdtemp(prefix="vbi_fmu_"))
         self.var = {v.name: v for v in self.md.modelVariables}

@@ -34,7 +34,7 @@ def test_paper_figures_fe_within_two_percent_of_semi(model, semi_dir, tmp_path):
     assert max(d for _, _, _, d, _ in rows) < 0.02
     assert [p.name for p in paths] == ["fig5_ex1.png", "fig7_ex2.png"]
     assert paths[0].stat().st_size > 50_000
-    assert "dt = 2e-05 s" in figures.semi_label(figures.SEMI_DT)  # not the paper's 1e-6 s
+    assert "dt = 2e-5 s" in figures.semi_label(figures.SEMI_DT)  # not the paper's 1e-6 s
 
 
 def test_doc_links_the_figures_and_states_the_reference_dt(tmp_path):
@@ -43,7 +43,7 @@ def test_doc_links_the_figures_and_states_the_reference_dt(tmp_path):
     figures.write_doc(tmp_path / "f" / "pf.md", rows, paths, tmp_path, figures.SEMI_DT)
     doc = (tmp_path / "f" / "pf.md").read_text()
     assert "| ex2 | ex2_case3 | `vehicle.v3` | 2.0000e-02 | 1.000 % |" in doc
-    assert "![ex1](fig5_ex1.png)" in doc and "dt = 2e-05 s" in doc
+    assert "![ex1](fig5_ex1.png)" in doc and "dt = 2e-5 s" in doc
 
 
 def test_figures_default_outputs_are_under_out(monkeypatch, tmp_path):
