@@ -156,6 +156,11 @@ def cmd_cases(args) -> int:
                         f"allowed: {', '.join(cases)}")
     case = cases[args.name]
     fmu = fmu_path(args.fmu)
+    model = Model(fmu)
+    try:  # the case file's start values checked as vbi simulate checks them
+        model.check_start_values(case.start_values(), f"{case_file(case.name)}: [parameters]")
+    finally:
+        model.close()
     print(f"vbi cases: {case.name}, start values {case.start_values()}, a0 = {case.a0:g} m/s² "
           f"until t = {case.t_accel_end:g} s, t_end = {case.t_end:.6f} s")
     result = simulate_fmu(str(fmu), fmi_type="CoSimulation", start_time=0.0,
@@ -623,6 +628,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from fmpy.fmi1 import FMICallException
+
     from .fmu import FMUError
 
     name = args.command + (f" {args.mode}" if getattr(args, "mode", None) else "")
@@ -643,6 +650,11 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # output piped into head & co.: not an error of the input
         sys.stderr = open(os.devnull, "w")
         return 0
+    except FMICallException as e:  # a call inside fmpy.simulate_fmu (no log captured there)
+        if args.debug:
+            raise
+        print(f"vbi {name}: error: the FMU refused a call ({e}); --debug shows where",
+              file=sys.stderr)
     except OSError as e:  # a file or folder that cannot be read or written
         if args.debug:
             raise
