@@ -1,16 +1,40 @@
 #!/usr/bin/env python3
 """Builds the Rust library and packs it as the FMI 2.0 Co-Simulation FMU dist/VehicleBridge.fmu.
 
-    python3 scripts/build_fmu.py [--no-cargo] [--out dist/VehicleBridge.fmu]
+    python3 scripts/build_fmu.py [--no-cargo] [--platforms P[,P...]] [--out dist/VehicleBridge.fmu]
 
-Standard library only, so it runs before the virtual environment exists. Steps:
+Standard library only, so it runs before the virtual environment exists. Platforms (the FMU's
+binaries/ folders):
 
-1. `cargo build --release --lib` (unless --no-cargo); the library is looked up in cargo's
-   target directory (`cargo metadata`, which honours CARGO_TARGET_DIR and .cargo/config).
+    linux64        x86_64 Linux, the native build with the project's own toolchain (rustup)
+    win64          x86_64-pc-windows-gnu, cross-built
+    aarch64-linux  aarch64-unknown-linux-gnu, cross-built. FMI 2.0 names no folder for 64-bit
+                   ARM Linux; `aarch64-linux` is the FMI 3.0 name, which importers that know
+                   ARM Linux look for.
+
+`--platforms` takes a comma-separated list or `all`; the default is every platform this machine
+can build (the cross toolchain missing: the FMU is built without those binaries, and says so).
+Asking explicitly for a platform whose toolchain is missing is an error that names what is
+missing; `bash scripts/install_system_deps.sh` installs it (Debian).
+
+Why the cross builds use Debian's Rust and not the project's: rustup cannot add a target's
+standard library without the Rust distribution server, which this project's machines cannot
+reach. Debian's rustc-web ships x86_64's std only, but rust-web-src has the exactly matching
+std sources, so cargo rebuilds std for the target (`-Zbuild-std`; RUSTC_BOOTSTRAP=1 lets this
+stable compiler take the unstable flag). The cross builds get their own target directory
+(<target>/cross), so the two compilers never share a lock or an artifact.
+
+Steps:
+
+1. `cargo build --release --lib` (unless --no-cargo), native and per cross target; the library
+   is looked up in cargo's target directory (`cargo metadata`, which honours CARGO_TARGET_DIR
+   and .cargo/config). The release profile has no debug info (Cargo.toml), on every target.
 2. The FMU archive, byte-for-byte reproducible (sorted entries, timestamps 1980-01-01 00:00,
    fixed permissions, ZIP_DEFLATED level 9):
      modelDescription.xml               copy of modelDescription/modelDescription.xml
-     binaries/linux64/<id>.so           copy of <target>/release/libvehicle_bridge.so
+     binaries/linux64/<id>.so           <target>/release/libvehicle_bridge.so
+     binaries/win64/<id>.dll            <target>/cross/x86_64-pc-windows-gnu/release/vehicle_bridge.dll
+     binaries/aarch64-linux/<id>.so     <target>/cross/aarch64-unknown-linux-gnu/release/libvehicle_bridge.so
      documentation/index.html           generated from modelDescription.xml
      resources/...                      copy of the repository's resources/, or a README.txt
    where <id> is the modelIdentifier of the <CoSimulation> element.
@@ -18,9 +42,11 @@ Standard library only, so it runs before the virtual environment exists. Steps:
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import html
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -52,6 +78,96 @@ def cargo_build() -> None:
     cmd = ["cargo", "build", "--release", "--lib"]
     print("build_fmu:", " ".join(cmd), flush=True)
     subprocess.run(cmd, cwd=ROOT, check=True)
+
+
+# The cross toolchain: Debian's packages (scripts/install_system_deps.sh installs them).
+CROSS_CARGO = Path("/usr/bin/cargo")
+CROSS_RUSTC = Path("/usr/bin/rustc")
+CROSS_STD_SRC = Path("/usr/lib/rustlib/src/rust/library/std")
+INSTALL_HINT = "bash scripts/install_system_deps.sh installs it (Debian, as root or with sudo)"
+
+
+@dataclasses.dataclass(frozen=True)
+class Platform:
+    folder: str            # binaries/<folder>
+    suffix: str            # of the library in the FMU: <modelIdentifier><suffix>
+    triple: str | None     # None: the native build
+    built_name: str        # the library's file name in cargo's output folder
+    linker: str | None = None
+    packages: str = ""     # Debian packages with the linker and the target's C library
+
+    def library(self, target: Path) -> Path:
+        if self.triple is None:
+            return target / "release" / self.built_name
+        return target / "cross" / self.triple / "release" / self.built_name
+
+    def missing(self) -> list[str]:
+        """What this machine lacks to build the platform (empty: it can)."""
+        if self.triple is None:
+            return []
+        miss = []
+        for tool in (CROSS_CARGO, CROSS_RUSTC):
+            if not tool.is_file():
+                miss.append(f"{tool} (Debian's cargo-web, rustc-web)")
+        if not CROSS_STD_SRC.is_dir():
+            miss.append(f"{CROSS_STD_SRC} (Debian's rust-web-src)")
+        if self.linker and shutil.which(self.linker) is None:
+            miss.append(f"the linker {self.linker} ({self.packages})")
+        return miss
+
+
+PLATFORMS = {
+    p.folder: p for p in (
+        Platform("linux64", ".so", None, LIB_NAME),
+        Platform("win64", ".dll", "x86_64-pc-windows-gnu", "vehicle_bridge.dll",
+                 "x86_64-w64-mingw32-gcc", "gcc-mingw-w64-x86-64"),
+        Platform("aarch64-linux", ".so", "aarch64-unknown-linux-gnu", LIB_NAME,
+                 "aarch64-linux-gnu-gcc", "gcc-aarch64-linux-gnu, libc6-dev-arm64-cross"),
+    )
+}
+
+
+def cross_env(p: Platform, target: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    # rustup's settings must not reach Debian's cargo (it would pick rustup's rustc).
+    for k in ("RUSTUP_TOOLCHAIN", "RUSTC", "RUSTC_WRAPPER", "RUSTDOC", "CARGO"):
+        env.pop(k, None)
+    env["RUSTC"] = str(CROSS_RUSTC)
+    env["RUSTC_BOOTSTRAP"] = "1"  # -Zbuild-std is unstable; see the module docstring
+    env["CARGO_TARGET_DIR"] = str(target / "cross")
+    env[f"CARGO_TARGET_{p.triple.upper().replace('-', '_')}_LINKER"] = p.linker
+    return env
+
+
+def cross_build(p: Platform, target: Path) -> None:
+    cmd = [str(CROSS_CARGO), "build", "--release", "--lib", "--target", p.triple,
+           "-Zbuild-std=std,panic_unwind"]
+    print(f"build_fmu: [{p.folder}]", " ".join(cmd), flush=True)
+    subprocess.run(cmd, cwd=ROOT, check=True, env=cross_env(p, target))
+
+
+def select_platforms(spec: str | None) -> tuple[list[Platform], list[str]]:
+    """The platforms to build, and notes on those left out. Exits on an impossible request."""
+    if spec is None:
+        chosen, notes = [], []
+        for p in PLATFORMS.values():
+            miss = p.missing()
+            if miss:
+                notes.append(f"build_fmu: no {p.folder} binary: this machine lacks "
+                             + "; ".join(miss) + f" ({INSTALL_HINT})")
+            else:
+                chosen.append(p)
+        return chosen, notes
+    names = list(PLATFORMS) if spec == "all" else [n.strip() for n in spec.split(",") if n.strip()]
+    unknown = [n for n in names if n not in PLATFORMS]
+    if unknown or not names:
+        raise SystemExit(f"build_fmu: unknown platform(s) {unknown or spec!r}; "
+                         f"choose from {', '.join(PLATFORMS)} or all")
+    errors = [f"build_fmu: cannot build {n}: missing " + "; ".join(PLATFORMS[n].missing())
+              for n in names if PLATFORMS[n].missing()]
+    if errors:
+        raise SystemExit("\n".join(errors) + f"\n({INSTALL_HINT})")
+    return [PLATFORMS[n] for n in PLATFORMS if n in names], []
 
 
 CONVENTIONS_HTML = """
@@ -94,8 +210,12 @@ print(result['time'][-1], result['vehicle.v'][-1], result['sensor[2].w'].min())
 """
 
 
-def documentation_html(info: md_variables.ModelInfo) -> str:
+def documentation_html(info: md_variables.ModelInfo, folders: list[str]) -> str:
     esc = html.escape
+    binaries = ", ".join(folders)
+    if "aarch64-linux" in folders:
+        binaries += (" (aarch64-linux, 64-bit ARM Linux, is the FMI 3.0 folder name: FMI 2.0 "
+                     "names none for it)")
     rows = []
     for v in md_variables.grouped(info.variables):
         rows.append(
@@ -120,8 +240,8 @@ pre {{ background: #f6f6f6; padding: 0.7em; overflow-x: auto; }}
 <h1>{esc(info.model_name)}</h1>
 <p>{esc(info.description)}</p>
 <p>FMI {esc(info.fmi_version)} Co-Simulation, model identifier
-<code>{esc(info.model_identifier)}</code>, GUID <code>{esc(info.guid)}</code>,
-binary for linux64 only.</p>
+<code>{esc(info.model_identifier)}</code>, GUID <code>{esc(info.guid)}</code>.
+Binaries in this FMU: {esc(binaries)}.</p>
 <p>Model: the finite-element vehicle&ndash;bridge interaction with braking and acceleration of
 Ju &amp; Lin (2007), &ldquo;A finite element model of vehicle-bridge interaction considering
 braking and acceleration&rdquo;: a 2-D frame bridge (continuous deck on piers) and a two-axle,
@@ -173,12 +293,16 @@ def resources_readme(info: md_variables.ModelInfo) -> str:
     return "\n".join(text) + "\n"
 
 
-def archive_entries(info: md_variables.ModelInfo, library: Path) -> dict[str, tuple[bytes, int]]:
+def archive_entries(info: md_variables.ModelInfo,
+                    libraries: dict[Platform, Path]) -> dict[str, tuple[bytes, int]]:
+    folders = [p.folder for p in libraries]
     entries: dict[str, tuple[bytes, int]] = {
         "modelDescription.xml": (MODEL_DESCRIPTION.read_bytes(), FILE_MODE),
-        f"binaries/linux64/{info.model_identifier}.so": (library.read_bytes(), EXEC_MODE),
-        "documentation/index.html": (documentation_html(info).encode("utf-8"), FILE_MODE),
+        "documentation/index.html": (documentation_html(info, folders).encode("utf-8"), FILE_MODE),
     }
+    for p, library in libraries.items():
+        entries[f"binaries/{p.folder}/{info.model_identifier}{p.suffix}"] = (
+            library.read_bytes(), EXEC_MODE)
     if RESOURCES.is_dir():
         files = [p for p in RESOURCES.rglob("*") if p.is_file()]
         for p in files:
@@ -213,7 +337,13 @@ def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--no-cargo", action="store_true", help="pack the library already built")
     ap.add_argument("--out", type=Path, default=ROOT / "dist" / "VehicleBridge.fmu")
+    ap.add_argument("--platforms", metavar="P[,P...]",
+                    help=f"binaries to build and pack: {', '.join(PLATFORMS)} or all "
+                         "(default: all that this machine can build)")
     args = ap.parse_args(argv)
+    platforms, notes = select_platforms(args.platforms)
+    for n in notes:
+        print(n, file=sys.stderr)
 
     if not MODEL_DESCRIPTION.is_file():
         print(f"build_fmu: {MODEL_DESCRIPTION} is missing", file=sys.stderr)
@@ -223,17 +353,25 @@ def main(argv: list[str]) -> int:
         print(f"build_fmu: fmiVersion is {info.fmi_version!r}, expected '2.0'", file=sys.stderr)
         return 1
 
+    target = cargo_target_dir()
     if not args.no_cargo:
-        cargo_build()
-    library = cargo_target_dir() / "release" / LIB_NAME
-    if not library.is_file():
-        print(f"build_fmu: {library} not found (did cargo build --release --lib run?)",
-              file=sys.stderr)
+        for p in platforms:
+            if p.triple is None:
+                cargo_build()
+            else:
+                cross_build(p, target)
+    libraries = {p: p.library(target) for p in platforms}
+    absent = [f"build_fmu: {lib} not found (did the {p.folder} build run?)"
+              for p, lib in libraries.items() if not lib.is_file()]
+    if absent:
+        print("\n".join(absent), file=sys.stderr)
         return 1
 
     out = args.out if args.out.is_absolute() else Path.cwd() / args.out
-    write_zip(out, archive_entries(info, library))
-    print(f"build_fmu: wrote {out} ({out.stat().st_size} bytes)")
+    write_zip(out, archive_entries(info, libraries))
+    print(f"build_fmu: wrote {out} ({out.stat().st_size} bytes; binaries: "
+          + ", ".join(f"{p.folder} {lib.stat().st_size} bytes" for p, lib in libraries.items())
+          + ")")
     return 0
 
 

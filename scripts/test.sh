@@ -3,7 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup_venv.sh
-bash scripts/install_system_deps.sh  # libtbb12 (+ unzip) for ecospy, only when missing
+bash scripts/install_system_deps.sh  # libtbb12 (+ unzip) for ecospy, the cross toolchain; only when missing
 echo "== cargo fmt --check"
 cargo fmt --check
 cargo fmt --check --manifest-path fuzz/Cargo.toml
@@ -13,7 +13,9 @@ cargo clippy --manifest-path fuzz/Cargo.toml --all-targets -- -D warnings
 echo "== cargo test --release"
 cargo test --release
 echo "== build the FMU"
-python3 scripts/build_fmu.py
+python3 scripts/build_fmu.py --platforms all  # linux64, win64, aarch64-linux: none may be missing
+echo "== FMI call matrix and bad-input suites built for Windows, under Wine"
+bash scripts/wine_rust_tests.sh
 echo "== leak check of the shared library under valgrind"
 bash scripts/leak_check.sh 10000
 echo "== fuzzing, 60 s per target"

@@ -1,0 +1,261 @@
+"""Every binary that the FMU ships, run through the FMI 2.0 C API by one C driver
+(tests/c/fmu_driver.c, dlopen or LoadLibrary): linux64 natively, aarch64-linux under qemu-user,
+win64 under Wine.
+
+- The paper's five cases (scenarios/*.toml): the scenario runner (scripts/vbi/scenario.py)
+  drives the native FMU through fmpy, and the exact sequence of calls it makes (start values,
+  the a0 and the size of every communication step) is recorded and written as the driver's
+  plan; the driver replays it on each binary and writes every output after every step. Numbers
+  cross in both directions as IEEE-754 bit patterns, so no decimal conversion enters.
+  Tolerance: the same source compiled for another target; the instruction selection (SIMD width
+  and fused multiply-adds chosen by faer at run time, the target's libm) may change the last
+  bits of a result, and the dynamics carry such differences along. So each output channel may
+  differ from fmpy's by at most REL_TOL of its peak |value| over the run; the figures measured
+  are printed (pytest -s) and in docs/validation.md. The native binary must agree bit for bit
+  (the same library, the same calls: only the master differs).
+- The driver's call-sequence and bad-input checks (`fmu_driver check`) on every binary.
+- Packaging: no debug info in any binary; the DLL imports only DLLs that Windows itself has
+  (nothing of MinGW to ship); the Wine shim is not in the FMU.
+
+The cross compilers and runners come from scripts/install_system_deps.sh; a missing one fails
+the test with its name (these tests run in CI, so they do not skip).
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import struct
+import subprocess
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+import vbi.fmu  # noqa: E402  (conftest put scripts/ on sys.path)
+import vbi.scenario  # noqa: E402
+
+C_DIR = ROOT / "tests" / "c"
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
+# Of each channel's peak |value|; see the module docstring.
+REL_TOL = 1e-9
+
+WINE = "/usr/lib/wine/wine64"  # Debian's wine64 package puts no wine64 on PATH
+QEMU = "qemu-aarch64-static"
+AARCH64_SYSROOT = "/usr/aarch64-linux-gnu"  # libc6-arm64-cross, for qemu's -L
+
+# folder -> (C compiler, extra link flags, library suffix, how to run a program)
+PLATFORMS = {
+    "linux64": ("gcc", ["-ldl"], ".so", []),
+    "aarch64-linux": ("aarch64-linux-gnu-gcc", ["-ldl"], ".so", [QEMU, "-L", AARCH64_SYSROOT]),
+    "win64": ("x86_64-w64-mingw32-gcc", [], ".dll", [WINE]),
+}
+OBJDUMP = {"linux64": "objdump", "aarch64-linux": "aarch64-linux-gnu-objdump",
+           "win64": "x86_64-w64-mingw32-objdump"}
+# DLLs that every Windows 10+ has; the FMU's DLL may import these only.
+WINDOWS_SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll", "msvcrt.dll",
+                       "bcryptprimitives.dll", "advapi32.dll", "bcrypt.dll",
+                       "api-ms-win-core-synch-l1-2-0.dll"}
+SHIM = "bcryptprimitives"  # tests/c/wine_bcryptprimitives.c, Wine only
+
+
+def bits(x: float) -> str:
+    return format(struct.unpack("<Q", struct.pack("<d", float(x)))[0], "016x")
+
+
+def from_bits(h: str) -> float:
+    return struct.unpack("<d", struct.pack("<Q", int(h, 16)))[0]
+
+
+def need(tool: str) -> str:
+    path = shutil.which(tool)
+    if path is None:
+        pytest.fail(f"{tool} not found: bash scripts/install_system_deps.sh installs it")
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmu_binaries(fmu_path, tmp_path_factory) -> dict[str, Path]:
+    """folder -> the binary extracted from the built FMU, each in a folder of its own."""
+    out = {}
+    with zipfile.ZipFile(fmu_path) as zf:
+        for folder, (_, _, suffix, _) in PLATFORMS.items():
+            name = f"binaries/{folder}/VehicleBridge{suffix}"
+            if name not in zf.namelist():
+                pytest.fail(f"{name} is not in the FMU: build it with "
+                            "`python3 scripts/build_fmu.py --platforms all`")
+            d = tmp_path_factory.mktemp(folder)
+            (d / f"VehicleBridge{suffix}").write_bytes(zf.read(name))
+            out[folder] = d / f"VehicleBridge{suffix}"
+    return out
+
+
+@pytest.fixture(scope="session")
+def wine_env(tmp_path_factory) -> dict[str, str]:
+    """A fresh Wine prefix of the session (its creation takes ~15 s)."""
+    if not os.access(WINE, os.X_OK):
+        pytest.fail(f"{WINE} not found: bash scripts/install_system_deps.sh installs wine64")
+    env = dict(os.environ, WINEPREFIX=str(tmp_path_factory.mktemp("wineprefix")),
+               WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    subprocess.run([WINE, "cmd", "/c", "exit"], env=env, check=True, capture_output=True,
+                   timeout=300)
+    return env
+
+
+@pytest.fixture(scope="session")
+def drivers(fmu_binaries) -> dict[str, Path]:
+    """folder -> the C driver compiled for that platform, next to the platform's binary (and,
+    for Wine, the test-only bcryptprimitives shim)."""
+    out = {}
+    for folder, (cc, ldflags, _, runner) in PLATFORMS.items():
+        need(cc)
+        if runner:
+            need(runner[0])
+        d = fmu_binaries[folder].parent
+        exe = d / ("fmu_driver.exe" if folder == "win64" else "fmu_driver")
+        subprocess.run([cc, "-O2", "-std=c11", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror",
+                        "-I", str(C_DIR), "-o", str(exe), str(C_DIR / "fmu_driver.c"), *ldflags],
+                       check=True)
+        if folder == "win64":
+            subprocess.run([cc, "-O2", "-Wall", "-Werror", "-shared", "-o", str(d / f"{SHIM}.dll"),
+                            str(C_DIR / "wine_bcryptprimitives.c"), "-lbcrypt"], check=True)
+        out[folder] = exe
+    return out
+
+
+def run_driver(folder: str, drivers, fmu_binaries, wine_env, args: list[str],
+               timeout: float = 900) -> subprocess.CompletedProcess:
+    exe, lib = drivers[folder], fmu_binaries[folder]
+    runner = PLATFORMS[folder][3]
+    env = wine_env if folder == "win64" else None
+    # Run from the binaries' folder with relative names: the same for Linux and Wine paths.
+    return subprocess.run([*runner, f"./{exe.name}", args[0], f"./{lib.name}", *args[1:]],
+                          cwd=exe.parent, env=env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+class RecordingSlave(vbi.fmu.Slave):
+    """vbi.fmu.Slave that records the calls the scenario runner makes, as a driver plan."""
+
+    last: "RecordingSlave | None" = None
+
+    def __init__(self, model, name="vbi"):
+        super().__init__(model, name)
+        self.plan = [f"guid {model.md.guid}",
+                     f"outputs {len(self.out_vrs)} " + " ".join(map(str, self.out_vrs))]
+        RecordingSlave.last = self
+
+    def set(self, values):
+        for name, value in values.items():
+            v = self.model.var[name]
+            if v.type == "Real":
+                self.plan.append(f"real {v.valueReference} {bits(value)}")
+            elif v.type in ("Integer", "Enumeration"):
+                self.plan.append(f"integer {v.valueReference} {int(value)}")
+            elif v.type == "Boolean":
+                self.plan.append(f"boolean {v.valueReference} {int(bool(value))}")
+            else:
+                raise NotImplementedError(f"{name}: String start values are not in the plan format")
+        super().set(values)
+
+    def initialize(self, start_values=None, t0=0.0, stop_time=None):
+        assert stop_time is None, "the plan's init has no stop time"
+        self.set(start_values or {})
+        self.plan.append(f"init {bits(t0)}")
+        super().initialize({}, t0, stop_time)
+
+    def step(self, h, a0, slope=None):
+        cmd = f"step {self.vr['a0']} {bits(self.t)} {bits(h)} {bits(a0)}"
+        self.plan.append(cmd + (f" {bits(slope)}" if slope is not None else ""))
+        super().step(h, a0, slope)
+
+
+@pytest.fixture(scope="session")
+def fmpy_runs(fmu_path, tmp_path_factory) -> dict[str, tuple[Path, np.ndarray, list[str]]]:
+    """case -> (plan file, fmpy's outputs after every step (rows), output names)."""
+    model = vbi.fmu.Model(fmu_path)
+    d = tmp_path_factory.mktemp("plans")
+    out = {}
+    try:
+        for path in SCENARIOS:
+            scn = vbi.scenario.load(path)
+            orig = vbi.scenario.Slave
+            vbi.scenario.Slave = RecordingSlave  # the runner builds its Slave by this name
+            try:
+                res = vbi.scenario.run(scn, model, progress=False)
+            finally:
+                vbi.scenario.Slave = orig
+            plan = d / f"{scn.name}.plan"
+            plan.write_text("\n".join(RecordingSlave.last.plan) + "\n")
+            out[scn.name] = (plan, res.data[:, 2:], res.names[2:])
+    finally:
+        model.close()
+    return out
+
+
+def read_outputs(path: Path) -> np.ndarray:
+    return np.array([[from_bits(h) for h in line.split()] for line in path.read_text().splitlines()])
+
+
+CASES = [p.stem for p in SCENARIOS]
+
+
+@pytest.mark.parametrize("folder", list(PLATFORMS))
+@pytest.mark.parametrize("case", CASES)
+def test_paper_case_on_every_binary(case, folder, fmpy_runs, drivers, fmu_binaries, wine_env,
+                                    capsys):
+    plan, ref, names = fmpy_runs[case]
+    out = plan.parent / f"{case}.{folder}.out"
+    r = run_driver(folder, drivers, fmu_binaries, wine_env,
+                   ["run", str(plan), str(out)])
+    assert r.returncode == 0, f"fmu_driver on {folder}: rc {r.returncode}\n{r.stderr}"
+    got = read_outputs(out)
+    assert got.shape == ref.shape, f"{folder}: {got.shape} rows x outputs, fmpy {ref.shape}"
+    scale = np.max(np.abs(ref), axis=0)
+    scale[scale == 0.0] = 1.0
+    rel = np.max(np.abs(got - ref), axis=0) / scale
+    worst = int(np.argmax(rel))
+    identical = float(np.mean(got == ref))
+    with capsys.disabled():
+        print(f"\n[cross] {case:10s} {folder:14s} {got.shape[0]} steps x {got.shape[1]} outputs: "
+              f"max |diff| / peak = {rel[worst]:.3g} ({names[worst]}), "
+              f"{100 * identical:.2f} % of values bit-identical")
+    if folder == "linux64":
+        assert np.array_equal(got, ref), "the native binary must agree with fmpy bit for bit"
+    bad = [f"{names[k]}: {rel[k]:.3g}" for k in np.flatnonzero(rel > REL_TOL)]
+    assert not bad, f"{folder}, {case}: max |diff| / peak > {REL_TOL}: " + ", ".join(bad)
+
+
+@pytest.mark.parametrize("folder", list(PLATFORMS))
+def test_call_sequence_and_bad_input_on_every_binary(folder, drivers, fmu_binaries, wine_env,
+                                                     model_description):
+    var = {v.name: v.valueReference for v in model_description.modelVariables}
+    r = run_driver(folder, drivers, fmu_binaries, wine_env,
+                   ["check", model_description.guid, str(var["vehicle.v3"]),
+                    str(var["sensor[2].w"])], timeout=300)
+    assert r.returncode == 0, f"{folder}:\n{r.stdout}\n{r.stderr}"
+    assert "0 failure(s)" in r.stdout
+
+
+@pytest.mark.parametrize("folder", list(PLATFORMS))
+def test_binaries_carry_no_debug_info(folder, fmu_binaries):
+    tool = need(OBJDUMP[folder])
+    sections = subprocess.run([tool, "-h", str(fmu_binaries[folder])], check=True,
+                              capture_output=True, text=True).stdout
+    debug = sorted({w for w in sections.split() if w.startswith(".debug")})
+    assert not debug, f"{folder}: debug sections {debug}"
+    assert ".text" in sections  # the listing is real
+
+
+def test_dll_needs_only_windows_system_dlls(fmu_binaries, fmu_path):
+    tool = need(OBJDUMP["win64"])
+    dump = subprocess.run([tool, "-p", str(fmu_binaries["win64"])], check=True,
+                          capture_output=True, text=True).stdout
+    imports = {line.split("DLL Name:")[1].strip().lower()
+               for line in dump.splitlines() if "DLL Name:" in line}
+    assert "kernel32.dll" in imports, imports
+    assert imports <= WINDOWS_SYSTEM_DLLS, f"DLLs a Windows machine may lack: {imports - WINDOWS_SYSTEM_DLLS}"
+    with zipfile.ZipFile(fmu_path) as zf:
+        assert not [n for n in zf.namelist() if SHIM in n.lower()], "the Wine shim is in the FMU"
