@@ -84,7 +84,7 @@ def cargo_build() -> None:
 CROSS_CARGO = Path("/usr/bin/cargo")
 CROSS_RUSTC = Path("/usr/bin/rustc")
 CROSS_STD_SRC = Path("/usr/lib/rustlib/src/rust/library/std")
-INSTALL_HINT = "bash scripts/install_system_deps.sh installs it (Debian, as root or with sudo)"
+INSTALL_HINT = "`bash scripts/install_system_deps.sh` installs the cross toolchain (Debian; root or sudo)"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,7 +154,7 @@ def select_platforms(spec: str | None) -> tuple[list[Platform], list[str]]:
             miss = p.missing()
             if miss:
                 notes.append(f"build_fmu: no {p.folder} binary: this machine lacks "
-                             + "; ".join(miss) + f" ({INSTALL_HINT})")
+                             + "; ".join(miss) + f". {INSTALL_HINT}")
             else:
                 chosen.append(p)
         return chosen, notes
@@ -166,7 +166,7 @@ def select_platforms(spec: str | None) -> tuple[list[Platform], list[str]]:
     errors = [f"build_fmu: cannot build {n}: missing " + "; ".join(PLATFORMS[n].missing())
               for n in names if PLATFORMS[n].missing()]
     if errors:
-        raise SystemExit("\n".join(errors) + f"\n({INSTALL_HINT})")
+        raise SystemExit("\n".join(errors) + f"\n{INSTALL_HINT}")
     return [PLATFORMS[n] for n in PLATFORMS if n in names], []
 
 

@@ -120,7 +120,7 @@ def test_archive_layout_and_fixed_metadata(fmu_path, model_description):
             assert i.date_time == (1980, 1, 1, 0, 0, 0), i.filename
             assert i.compress_type == zipfile.ZIP_DEFLATED, i.filename
             mode = (i.external_attr >> 16) & 0o777
-            assert mode == (0o755 if i.filename.endswith(".so") else 0o644), i.filename
+            assert mode == (0o755 if i.filename.endswith((".so", ".dll")) else 0o644), i.filename
         assert zf.read("modelDescription.xml") == (
             ROOT / "modelDescription" / "modelDescription.xml").read_bytes()
         doc = zf.read("documentation/index.html").decode("utf-8")
