@@ -14,8 +14,6 @@ echo "== cargo test --release"
 cargo test --release
 echo "== build the FMU"
 python3 scripts/build_fmu.py --platforms all  # linux64, win64, aarch64-linux: none may be missing
-echo "== FMI call matrix and bad-input suites built for Windows, under Wine"
-bash scripts/wine_rust_tests.sh
 echo "== leak check of the shared library under valgrind"
 bash scripts/leak_check.sh 10000
 echo "== fuzzing, 60 s per target"

@@ -220,8 +220,9 @@ def test_paper_case_on_every_binary(case, folder, fmpy_runs, drivers, fmu_binari
     identical = float(np.mean(got == ref))
     with capsys.disabled():
         print(f"\n[cross] {case:10s} {folder:14s} {got.shape[0]} steps x {got.shape[1]} outputs: "
-              f"max |diff| / peak = {rel[worst]:.3g} ({names[worst]}), "
-              f"{100 * identical:.2f} % of values bit-identical")
+              f"max |diff| / peak = {rel[worst]:.3g}"
+              + (f" ({names[worst]}), " if rel[worst] > 0 else ", ")
+              + f"{100 * identical:.2f} % of values bit-identical")
     if folder == "linux64":
         assert np.array_equal(got, ref), "the native binary must agree with fmpy bit for bit"
     bad = [f"{names[k]}: {rel[k]:.3g}" for k in np.flatnonzero(rel > REL_TOL)]
