@@ -1,23 +1,40 @@
-//! The paper's validation cases (section 5, as fixed by the contract): bridge, vehicle speed
-//! and the a0 schedule, run from t = 0 (front wheel at x = 0) until the rear axle has left the
-//! deck, plus 0.5 s.
+//! The paper's validation cases (section 5, as fixed by the contract), read from the scenario
+//! files `scenarios/ex1_case1.toml` … `ex2_case3.toml` (the files `scripts/simulate.py` runs
+//! through the FMU, so the cases are defined once): bridge, vehicle speed and the a0 schedule,
+//! run from t = 0 (front wheel at x = 0) until the rear axle has left the deck, plus 0.5 s.
+//!
+//! A scenario sets FMU start values; the ones it leaves unset keep the FMU's defaults, which
+//! for the bridge and the vehicle are [`SimulationConfig::paper_example2`] and for the sensors
+//! [`DEFAULT_SENSORS`]. The files are compiled in (`include_str!`), so editing one rebuilds
+//! this crate, and parsed once on first use.
+use std::sync::OnceLock;
+
 use vbi_physics::config::{BridgeConfig, SimulationConfig};
 use vbi_physics::coupled::Simulation;
 
-/// One of the five validation cases.
+use crate::scenario::{Scenario, ScenarioError, Segment, Stop};
+
+/// One of the five validation cases: a handle on the scenario file of the same name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PaperCase {
-    /// Example 1 (one 40 m span, 10 m piers), v0 = 30, a0 = +5 until v = 40 (t = 2 s).
+    /// Example 1 (one 40 m span, 10 m piers), v0 = 30, a0 = +5 until v = 40.
     Ex1Case1,
-    /// Example 1, v0 = 30, a0 = +2 until v = 40 (t = 5 s).
+    /// Example 1, v0 = 30, a0 = +2 until v = 40.
     Ex1Case2,
-    /// Example 2 (three 40 m spans, 15 m piers), v0 = 30, a0 = +5 until v = 45 (t = 3 s).
+    /// Example 2 (three 40 m spans, 15 m piers), v0 = 30, a0 = +5 until v = 45.
     Ex2Case1,
-    /// Example 2, v0 = 30, a0 = +2 until v = 45 (t = 7.5 s).
+    /// Example 2, v0 = 30, a0 = +2 until v = 45.
     Ex2Case2,
-    /// Example 2, v0 = 40, a0 = −5 until v = 30 (t = 2 s).
+    /// Example 2, v0 = 40, a0 = −5 until v = 30.
     Ex2Case3,
 }
+
+/// The FMU's default deck sensor positions `sensor[1..4].x` (m): the contract's defaults.
+pub const DEFAULT_SENSORS: [f64; 4] = [20.0, 60.0, 100.0, 120.0];
+
+/// Events within this time of a phase end count as at it (s): a step grid that lands on a
+/// switch time switches there.
+const EPS_T: f64 = 1e-9;
 
 /// The names of the vehicle channels returned by [`channels`], in order (FMU names).
 pub const CHANNELS: [&str; 13] = [
@@ -35,6 +52,28 @@ pub const CHANNELS: [&str; 13] = [
     "contact.R1x",
     "contact.R2x",
 ];
+
+/// One phase of a resolved a0 schedule: a0 held from `start` until `end` (s; infinite for
+/// the last phase).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Phase {
+    /// Averaged acceleration (m/s²).
+    pub a0: f64,
+    /// Start time (s).
+    pub start: f64,
+    /// End time (s).
+    pub end: f64,
+}
+
+/// A case resolved from its file: the configuration, the sensors, the a0 phases and the end.
+#[derive(Debug, Clone)]
+struct Resolved {
+    scenario: Scenario,
+    config: SimulationConfig,
+    sensors: Vec<f64>,
+    phases: Vec<Phase>,
+    end_time: f64,
+}
 
 impl PaperCase {
     /// All five cases.
@@ -62,68 +101,257 @@ impl PaperCase {
         }
     }
 
-    /// (v0, a0, time at which a0 drops to 0).
-    pub fn schedule(self) -> (f64, f64, f64) {
+    /// The scenario file's stem under `scenarios/`.
+    pub fn file_stem(self) -> &'static str {
         match self {
-            PaperCase::Ex1Case1 => (30.0, 5.0, 2.0),
-            PaperCase::Ex1Case2 => (30.0, 2.0, 5.0),
-            PaperCase::Ex2Case1 => (30.0, 5.0, 3.0),
-            PaperCase::Ex2Case2 => (30.0, 2.0, 7.5),
-            PaperCase::Ex2Case3 => (40.0, -5.0, 2.0),
+            PaperCase::Ex1Case1 => "ex1_case1",
+            PaperCase::Ex1Case2 => "ex1_case2",
+            PaperCase::Ex2Case1 => "ex2_case1",
+            PaperCase::Ex2Case2 => "ex2_case2",
+            PaperCase::Ex2Case3 => "ex2_case3",
         }
+    }
+
+    fn text(self) -> &'static str {
+        macro_rules! scenario {
+            ($stem:literal) => {
+                include_str!(concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../scenarios/",
+                    $stem,
+                    ".toml"
+                ))
+            };
+        }
+        match self {
+            PaperCase::Ex1Case1 => scenario!("ex1_case1"),
+            PaperCase::Ex1Case2 => scenario!("ex1_case2"),
+            PaperCase::Ex2Case1 => scenario!("ex2_case1"),
+            PaperCase::Ex2Case2 => scenario!("ex2_case2"),
+            PaperCase::Ex2Case3 => scenario!("ex2_case3"),
+        }
+    }
+
+    fn resolved(self) -> &'static Resolved {
+        static CASES: OnceLock<Vec<Resolved>> = OnceLock::new();
+        let cases = CASES.get_or_init(|| {
+            PaperCase::ALL
+                .iter()
+                .map(|c| {
+                    resolve(c.file_stem(), c.text())
+                        .unwrap_or_else(|e| panic!("scenario file of the paper's case: {e}"))
+                })
+                .collect()
+        });
+        &cases[PaperCase::ALL.iter().position(|c| *c == self).unwrap_or(0)]
+    }
+
+    /// The parsed scenario file.
+    pub fn scenario(self) -> &'static Scenario {
+        &self.resolved().scenario
+    }
+
+    /// The FE-scheme configuration (6 elements per span, dt = 1e-3 s): the contract's
+    /// defaults with the scenario's parameters applied.
+    pub fn config(self) -> SimulationConfig {
+        self.resolved().config.clone()
     }
 
     /// The bridge of the case.
     pub fn bridge(self) -> BridgeConfig {
-        match self {
-            PaperCase::Ex1Case1 | PaperCase::Ex1Case2 => BridgeConfig::paper_example1(),
-            _ => BridgeConfig::paper_example2(),
-        }
+        self.resolved().config.bridge.clone()
     }
 
-    /// The FE-scheme configuration (6 elements per span, dt = 1e-3 s).
-    pub fn config(self) -> SimulationConfig {
-        let mut c = SimulationConfig::paper_example2();
-        c.bridge = self.bridge();
-        c.vehicles[0].v0 = self.schedule().0;
-        c
+    /// The a0 schedule resolved in time: segment ends by speed, position or time located in
+    /// closed form from the averaged motion (a0 constant within a segment).
+    pub fn phases(self) -> &'static [Phase] {
+        &self.resolved().phases
     }
 
-    /// a0 at time t (m/s²): the case's value before the switch time, 0 after. Times within
-    /// 1e-9 s of the switch count as after it, so that a step grid that lands on it switches
-    /// there.
+    /// a0 at time t (m/s²): that of the phase containing t. Times within 1e-9 s of a phase end
+    /// count as after it, so that a step grid that lands on it switches there.
     pub fn acceleration_at(self, t: f64) -> f64 {
-        let (_, a0, t_switch) = self.schedule();
-        if t < t_switch - 1e-9 {
-            a0
-        } else {
-            0.0
-        }
+        let phases = self.phases();
+        phases
+            .iter()
+            .find(|p| t < p.end - EPS_T)
+            .or(phases.last())
+            .map_or(0.0, |p| p.a0)
     }
 
-    /// The time at which the rear axle leaves the deck plus 0.5 s.
+    /// The stop time: the time at which the rear axle leaves the deck plus the tail (0.5 s).
     pub fn end_time(self) -> f64 {
-        let (v0, a0, t_switch) = self.schedule();
-        let cfg = self.config();
-        let distance = cfg.bridge.deck_length() + cfg.vehicles[0].wheel_base() - cfg.vehicles[0].x0;
-        let x_switch = v0 * t_switch + 0.5 * a0 * t_switch * t_switch;
-        let t_leave = if x_switch >= distance {
-            // v0 t + a0 t²/2 = distance during the acceleration phase.
-            (-v0 + (v0 * v0 + 2.0 * a0 * distance).sqrt()) / a0
-        } else {
-            t_switch + (distance - x_switch) / (v0 + a0 * t_switch)
-        };
-        t_leave + 0.5
+        self.resolved().end_time
     }
 
-    /// Deck sensor positions (m) used for this case: the contract's defaults for example 2,
-    /// the midspan and the quarter points for example 1's single span.
+    /// The output interval of the scenario (s).
+    pub fn output_interval(self) -> f64 {
+        self.scenario().output_interval
+    }
+
+    /// Deck sensor positions (m) of this case: `sensor[1..4].x` of the scenario, else the
+    /// defaults (example 1 sets the midspan, the quarter points and the far pier).
     pub fn sensors(self) -> Vec<f64> {
-        match self {
-            PaperCase::Ex1Case1 | PaperCase::Ex1Case2 => vec![20.0, 10.0, 30.0, 40.0],
-            _ => vec![20.0, 60.0, 100.0, 120.0],
+        self.resolved().sensors.clone()
+    }
+}
+
+/// Reads one scenario and resolves it against the defaults.
+fn resolve(stem: &str, text: &str) -> Result<Resolved, ScenarioError> {
+    let scenario = Scenario::parse(stem, text)?;
+    let err = |message: String| ScenarioError {
+        source: stem.to_string(),
+        message,
+    };
+    let mut config = SimulationConfig::paper_example2();
+    let mut sensors = DEFAULT_SENSORS.to_vec();
+    for (name, value) in &scenario.parameters {
+        apply_parameter(&mut config, &mut sensors, name, *value).map_err(err)?;
+    }
+    let (x0, v0) = (config.vehicles[0].x0, config.vehicles[0].v0);
+    let phases = phases(&scenario.segments, x0, v0).map_err(err)?;
+    let end_time = match scenario.stop {
+        Stop::Time(t) => t,
+        Stop::RearOffDeck { tail, max_time } => {
+            // The rear axle leaves the deck when the front axle is a wheel base past its end.
+            let distance = config.bridge.deck_length() + rear_offset(&config) - x0;
+            (time_to_travel(&phases, v0, distance) + tail).min(max_time)
+        }
+    };
+    Ok(Resolved {
+        scenario,
+        config,
+        sensors,
+        phases,
+        end_time,
+    })
+}
+
+/// Distance from the front axle back to the rearmost axle (m): D1 + D2 of the paper's vehicle.
+fn rear_offset(config: &SimulationConfig) -> f64 {
+    config.vehicles[0].wheel_base()
+}
+
+/// Sets the FMU variable `name` on the configuration. The names are the FMU's; the ones the
+/// paper's cases need (bridge geometry and mesh, damping, the vehicle's start, the sensors)
+/// are known, any other is an error rather than silently ignored.
+fn apply_parameter(
+    config: &mut SimulationConfig,
+    sensors: &mut [f64],
+    name: &str,
+    value: f64,
+) -> Result<(), String> {
+    let count = |v: f64| -> Result<usize, String> {
+        if v.fract() == 0.0 && v >= 1.0 {
+            Ok(v as usize)
+        } else {
+            Err(format!("`{name}` must be a positive integer, not {v}"))
+        }
+    };
+    let b = &mut config.bridge;
+    match name {
+        "bridge.nSpans" => b.n_spans = count(value)?,
+        "bridge.elementsPerSpan" => b.elements_per_span = count(value)?,
+        "bridge.elementsPerPier" => b.elements_per_pier = count(value)?,
+        "bridge.spanLength" => b.span_length = value,
+        "bridge.pierHeight" => b.pier_height = value,
+        "bridge.dampingRatio" => b.damping_ratio = value,
+        "solver.dt" => config.dt = value,
+        "vehicle.v0" => config.vehicles[0].v0 = value,
+        "vehicle.x0" => config.vehicles[0].x0 = value,
+        _ => {
+            let k = name
+                .strip_prefix("sensor[")
+                .and_then(|s| s.strip_suffix("].x"))
+                .and_then(|k| k.parse::<usize>().ok())
+                .filter(|k| (1..=sensors.len()).contains(k))
+                .ok_or(format!("parameter `{name}` is not read by the Rust cases"))?;
+            sensors[k - 1] = value;
         }
     }
+    Ok(())
+}
+
+/// Resolves the segments into phases. Within a segment the averaged motion is
+/// x = x_s + v_s·h + a0·h²/2, v = v_s + a0·h, so each end condition has a closed-form time.
+fn phases(segments: &[Segment], x0: f64, v0: f64) -> Result<Vec<Phase>, String> {
+    let (mut t, mut x, mut v) = (0.0_f64, x0, v0);
+    let mut out = Vec::with_capacity(segments.len());
+    for (i, s) in segments.iter().enumerate() {
+        let last = i + 1 == segments.len();
+        let a = s.a0;
+        let mut h = f64::INFINITY;
+        if !last {
+            if let Some(target) = s.until_time {
+                h = h.min((target - t).max(0.0));
+            }
+            if let Some(target) = s.until_speed {
+                if (a > 0.0 && target >= v) || (a < 0.0 && target <= v) {
+                    h = h.min((target - v) / a);
+                }
+            }
+            if let Some(target) = s.until_position {
+                h = h.min(time_within(a, v, target - x));
+            }
+            if !h.is_finite() {
+                return Err(format!("segment {} never ends", i + 1));
+            }
+        }
+        if a < 0.0 && v + a * h < 0.0 {
+            return Err(format!(
+                "segment {}: the vehicle stops (the Rust cases do not model a stop)",
+                i + 1
+            ));
+        }
+        out.push(Phase {
+            a0: a,
+            start: t,
+            end: t + h,
+        });
+        if !last {
+            x += v * h + 0.5 * a * h * h;
+            v += a * h;
+            t += h;
+        }
+    }
+    Ok(out)
+}
+
+/// Time to travel `d` ≥ 0 from speed v under a constant a (∞ if never).
+fn time_within(a: f64, v: f64, d: f64) -> f64 {
+    if a == 0.0 {
+        if v > 0.0 {
+            d / v
+        } else {
+            f64::INFINITY
+        }
+    } else {
+        let disc = v * v + 2.0 * a * d;
+        if disc < 0.0 {
+            f64::INFINITY
+        } else {
+            (-v + disc.sqrt()) / a
+        }
+    }
+}
+
+/// Time at which the averaged motion starting at speed v0 has travelled `distance`.
+fn time_to_travel(phases: &[Phase], v0: f64, distance: f64) -> f64 {
+    let (mut s, mut v) = (0.0_f64, v0);
+    for p in phases {
+        let h = p.end - p.start;
+        let s_end = if h.is_finite() {
+            s + v * h + 0.5 * p.a0 * h * h
+        } else {
+            f64::INFINITY
+        };
+        if s_end >= distance {
+            return p.start + time_within(p.a0, v, distance - s);
+        }
+        s = s_end;
+        v += p.a0 * h;
+    }
+    f64::INFINITY
 }
 
 /// The contract's vehicle outputs ([`CHANNELS`] order), then `w`, `u` of each deck sensor.

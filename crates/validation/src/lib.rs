@@ -2,7 +2,8 @@
 //!
 //! Not part of the FMU: no product crate depends on this one. It holds
 //!
-//! - [`cases`]: the paper's five validation cases (section 5);
+//! - [`cases`]: the paper's five validation cases (section 5), read from `scenarios/*.toml`
+//!   through [`scenario`] (the files the Python tools run too);
 //! - [`semi_analytical`]: the paper's semi-theoretical scheme (sections 2–3), written from the
 //!   paper's equations with its own vehicle integrator and contact logic. It shares the bridge
 //!   mesh, matrices, Hermite shapes and Cholesky factorization with the code under test, so it
@@ -16,5 +17,6 @@
 #![forbid(unsafe_code)]
 
 pub mod cases;
+pub mod scenario;
 pub mod semi_analytical;
 pub mod study;
