@@ -2,8 +2,8 @@
 //! message; the C layer turns them into `fmi2Error` (or `fmi2Fatal`) and logs the message.
 use super::state_machine::FmiState;
 use super::variables::VarType;
-use vbi_physics::PhysicsError;
 use std::fmt;
+use vbi_physics::PhysicsError;
 
 /// Everything that can go wrong in an FMI call.
 #[derive(Debug, Clone, PartialEq)]
