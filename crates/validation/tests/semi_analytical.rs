@@ -2,14 +2,29 @@
 //! independent results: the static axle loads, the free-body equilibrium of a steadily
 //! accelerating vehicle, the convergence limit of the fixed-point iteration (contract,
 //! "Braking and acceleration"/section 5 notes) and the time-step convergence of the paper's
-//! example 1, case 1 (section 5.1).
+//! example 1, case 1 (section 5.1), with its known limit (the body's u3) as its own test.
 //!
-//! Longer studies are `#[ignore]`d; run them with `cargo test --release -- --ignored
-//! --nocapture`.
+//! # What this does not check, and what does
+//!
+//! The scheme shares the bridge mesh, the element matrices, the Hermite shapes and the
+//! Cholesky factorization with the FE scheme under test: these tests check its vehicle, its
+//! contact and its braking terms, not the bridge. The bridge is checked independently by the
+//! closed forms in `crates/physics/tests` (`verification_structure`: the paper's 40 m simply
+//! supported beam, a cantilever pier, a portal frame; `fryba_moving_force`: Fryba's series;
+//! `outputs_statics`; `rayleigh_damping`), by `example1_bridge_statics_match_slope_deflection`
+//! in `paper_validation.rs` (the paper's example-1 frame), and by
+//! `tests/python/test_against_reference.py` (the independent `reference_fe.py`).
+//!
+//! Studies that assert nothing (the largest converging dt, the run time at dt = 1e-5) are the
+//! binary `semi_analytical_study`. The longer convergence table is `#[ignore]`d; run it with
+//! `cargo test --release -p vbi-validation --test semi_analytical -- --ignored --nocapture`.
 use std::time::Instant;
 
-use vbi_validation::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
+use std::sync::OnceLock;
+
 use vbi_physics::{BridgeConfig, PhysicsError, TwoAxleVehicleConfig};
+use vbi_validation::cases::PaperCase;
+use vbi_validation::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
 
 const G: f64 = 9.81;
 
@@ -21,17 +36,26 @@ struct Case {
     t_switch: f64,
 }
 
-/// Example 1, case 1 and example 2, case 1 (section 5): v0 = 30, a0 = +5 until v = 40 or 45.
-const EX1_CASE1: Case = Case {
-    v0: 30.0,
-    a0: 5.0,
-    t_switch: 2.0,
-};
-const EX2_CASE1: Case = Case {
-    v0: 30.0,
-    a0: 5.0,
-    t_switch: 3.0,
-};
+/// Example 1, case 1 (section 5), from its scenario file.
+fn ex1_case1() -> Case {
+    Case::from(PaperCase::Ex1Case1)
+}
+
+/// Example 2, case 1 (section 5), from its scenario file.
+fn ex2_case1() -> Case {
+    Case::from(PaperCase::Ex2Case1)
+}
+
+impl From<PaperCase> for Case {
+    fn from(case: PaperCase) -> Case {
+        let first = case.phases()[0];
+        Case {
+            v0: case.config().vehicles[0].v0,
+            a0: first.a0,
+            t_switch: first.end,
+        }
+    }
+}
 
 impl Case {
     /// a0 over the step starting at `t` (held over it, switched at the step whose midpoint
@@ -241,7 +265,7 @@ fn iteration_converges_at_dt_1e4_for_example2_case1() {
         dt: 1e-4,
         ..SemiAnalyticalConfig::paper_example2()
     };
-    let result = run(config, EX2_CASE1, 60.0, 10, 10.0);
+    let result = run(config, ex2_case1(), 60.0, 10, 10.0);
     println!(
         "ex2 case 1, dt = 1e-4, 20 el/span: {} steps, iterations mean {:.2} max {}, {:.2} s ({:.1} µs/step)",
         result.steps,
@@ -305,27 +329,34 @@ fn differences(coarse: &Run, fine: &Run) -> [f64; 5] {
     out
 }
 
-/// Time-step convergence on the paper's example 1, case 1 (section 5.1): the differences
-/// between successive halvings of dt shrink. Newmark is second order, but the observed order
-/// over the whole passage is 1–2.4: the deck-end crossings (a load step inside a step) and the
-/// lightly damped 1 kHz wheel modes (ω·dt ≈ 0.25 at dt = 4e-5, not yet asymptotic) leave
-/// erratic differences of ~3e-7 m, 1e-4 of the response; the body's u3 does not shrink
-/// between 4e-5 and 1e-5 at all (an open issue of the crossing treatment). So: the deck's w
-/// and u, the body's v3 and the pitch shrink at an order above 0.8, and every channel's
-/// difference at the finest pair is below 1e-3 of its peak.
-fn dt_convergence(dts: &[f64], tolerance: f64) {
-    let names = ["deck w(20)", "deck u(20)", "body v3", "body u3", "pitch"];
+/// Channel names, in the order of [`channel`].
+const NAMES: [&str; 5] = ["deck w(20)", "deck u(20)", "body v3", "body u3", "pitch"];
+const BODY_U3: usize = 3;
+
+/// The time-step study on the paper's example 1, case 1 (section 5.1): the largest
+/// difference per channel between successive halvings of dt, the observed order over them,
+/// and each channel's peak in the finest run.
+struct DtStudy {
+    /// Per channel: the difference of the finest pair.
+    finest_difference: [f64; 5],
+    /// Per channel: log2(first difference / last difference) / (pairs − 1).
+    order: [f64; 5],
+    /// Per channel: the peak |value| in the finest run.
+    peak: [f64; 5],
+}
+
+fn dt_study(dts: &[f64]) -> DtStudy {
     let runs: Vec<Run> = dts
         .iter()
         .map(|&dt| {
             let config = SemiAnalyticalConfig {
                 dt,
-                tolerance,
+                tolerance: 1e-10,
                 ..SemiAnalyticalConfig::paper_example1()
             };
             // Sample every 0.8 ms, a multiple of every dt.
             let every = (8e-4 / dt).round() as usize;
-            let r = run(config, EX1_CASE1, 20.0, every, 10.0);
+            let r = run(config, ex1_case1(), 20.0, every, 10.0);
             println!(
                 "dt = {dt:e}: {} steps, {:.2} s, iterations mean {:.2}",
                 r.steps, r.seconds, r.mean_iterations
@@ -334,89 +365,96 @@ fn dt_convergence(dts: &[f64], tolerance: f64) {
         })
         .collect();
     let diffs: Vec<[f64; 5]> = runs.windows(2).map(|w| differences(&w[0], &w[1])).collect();
-    for (k, name) in names.iter().enumerate() {
-        let row: Vec<String> = diffs.iter().map(|d| format!("{:.3e}", d[k])).collect();
-        let orders: Vec<String> = diffs
-            .windows(2)
-            .map(|d| format!("{:.2}", (d[0][k] / d[1][k]).log2()))
-            .collect();
-        println!("{name:>11}: differences {row:?}, observed orders {orders:?}");
-    }
     let finest = runs.last().expect("at least one run");
-    for k in 0..names.len() {
+    let mut study = DtStudy {
+        finest_difference: [0.0; 5],
+        order: [0.0; 5],
+        peak: [0.0; 5],
+    };
+    for (k, name) in NAMES.iter().enumerate() {
         let (first, last) = (diffs[0][k], diffs[diffs.len() - 1][k]);
-        let order = (first / last).log2() / (diffs.len() - 1) as f64;
-        let body_u3 = 3;
-        assert!(
-            k == body_u3 || order > 0.8,
-            "{}: observed order {order}",
-            names[k]
-        );
-        let peak = finest
+        study.finest_difference[k] = last;
+        study.order[k] = (first / last).log2() / (diffs.len() - 1) as f64;
+        study.peak[k] = finest
             .samples
             .iter()
             .map(|s| channel(s, k).abs())
             .fold(0.0, f64::max);
+        let row: Vec<String> = diffs.iter().map(|d| format!("{:.3e}", d[k])).collect();
+        println!(
+            "{name:>11}: differences {row:?}, observed order {:.2}, peak {:.3e}",
+            study.order[k], study.peak[k]
+        );
+    }
+    study
+}
+
+/// The study at dt = 4e-5, 2e-5, 1e-5 s, run once for the tests that read it.
+fn ex1_dt_study() -> &'static DtStudy {
+    static STUDY: OnceLock<DtStudy> = OnceLock::new();
+    STUDY.get_or_init(|| dt_study(&[4e-5, 2e-5, 1e-5]))
+}
+
+/// Required observed order in dt. Newmark is second order, but the deck-end crossings (a load
+/// step inside a step) make the passage first order; the lightly damped 1 kHz wheel modes
+/// (ω·dt ≈ 0.25 at dt = 4e-5, not yet asymptotic) leave erratic differences of ~3e-7 m, 1e-4
+/// of the response. So: first order, less a fifth for that pre-asymptotic scatter.
+const MIN_ORDER: f64 = 0.8;
+
+/// Required size of the finest-pair difference: 1e-3 of the channel's peak, a twentieth of
+/// the 2 % asked of the FE scheme against this reference (`paper_validation.rs`), so that
+/// the reference's own error is negligible there.
+const FINEST_DIFFERENCE: f64 = 1e-3;
+
+fn assert_converges(study: &DtStudy, channels: &[usize]) {
+    for &k in channels {
         assert!(
-            last < 1e-3 * peak,
-            "{}: difference {last:e} vs peak {peak:e}",
-            names[k]
+            study.order[k] > MIN_ORDER,
+            "{}: observed order {}",
+            NAMES[k],
+            study.order[k]
+        );
+        assert!(
+            study.finest_difference[k] < FINEST_DIFFERENCE * study.peak[k],
+            "{}: difference {:e} vs peak {:e}",
+            NAMES[k],
+            study.finest_difference[k],
+            study.peak[k]
         );
     }
 }
 
+/// The deck's w and u, the body's v3 and the pitch converge at first order or better, and
+/// their finest-pair differences are below [`FINEST_DIFFERENCE`] of their peaks.
 #[test]
 fn example1_case1_converges_in_dt() {
-    dt_convergence(&[4e-5, 2e-5, 1e-5], 1e-10);
+    assert_converges(ex1_dt_study(), &[0, 1, 2, 4]);
+}
+
+/// Known limit: the body's longitudinal displacement u3 does not converge at first order
+/// between dt = 4e-5 and 1e-5 s (it barely shrinks: an open issue of the deck-end crossing
+/// treatment of the longitudinal contact springs). What holds: its finest-pair difference
+/// is below [`FINEST_DIFFERENCE`] of its peak, so the reference is still accurate enough for
+/// the 2 % comparison of `paper_validation.rs`.
+#[test]
+fn known_limit_body_u3_does_not_converge_at_first_order() {
+    let study = ex1_dt_study();
+    let k = BODY_U3;
+    assert!(
+        study.order[k] <= MIN_ORDER,
+        "u3 now converges at order {}: retire this limit and add u3 to the green test",
+        study.order[k]
+    );
+    assert!(
+        study.finest_difference[k] < FINEST_DIFFERENCE * study.peak[k],
+        "u3: difference {:e} vs peak {:e}",
+        study.finest_difference[k],
+        study.peak[k]
+    );
 }
 
 #[test]
 #[ignore = "about a minute in release mode: adds dt = 5e-6 to the convergence table"]
 fn example1_case1_converges_in_dt_down_to_5e6() {
-    dt_convergence(&[4e-5, 2e-5, 1e-5, 5e-6], 1e-10);
-}
-
-#[test]
-#[ignore = "study: the largest dt for which the fixed-point iteration converges (ex2 case 1)"]
-fn largest_converging_dt() {
-    for dt in [1e-4, 1.5e-4, 2e-4, 2.5e-4, 2.8e-4, 3e-4, 3.2e-4, 3.5e-4] {
-        let config = SemiAnalyticalConfig {
-            dt,
-            ..SemiAnalyticalConfig::paper_example2()
-        };
-        let mut sim = SemiAnalytical::new(config).unwrap();
-        let (mut max_it, mut total, mut steps) = (0, 0, 0);
-        let outcome = loop {
-            if sim.time() > 4.0 {
-                break "converged".to_string();
-            }
-            match sim.step(EX2_CASE1.a0(sim.time(), dt)) {
-                Ok(info) => {
-                    max_it = max_it.max(info.iterations);
-                    total += info.iterations;
-                    steps += 1;
-                }
-                Err(e) => break format!("failed at t = {:.4}: {e}", sim.time()),
-            }
-        };
-        println!(
-            "dt = {dt:e}: {outcome}; iterations mean {:.2} max {max_it}",
-            total as f64 / steps.max(1) as f64
-        );
-    }
-}
-
-#[test]
-#[ignore = "timing: ex2 case 1 at dt = 1e-5, 20 elements per span (about 400k steps)"]
-fn example2_case1_run_time_at_dt_1e5() {
-    let config = SemiAnalyticalConfig::paper_example2();
-    let r = run(config, EX2_CASE1, 60.0, 100, 10.0);
-    println!(
-        "ex2 case 1, dt = 1e-5: {} steps in {:.2} s = {:.2} µs/step, iterations mean {:.2} max {}",
-        r.steps,
-        r.seconds,
-        1e6 * r.seconds / r.steps as f64,
-        r.mean_iterations,
-        r.max_iterations
-    );
+    assert_converges(&dt_study(&[4e-5, 2e-5, 1e-5, 5e-6]), &[0, 1, 2, 4]);
 }
