@@ -31,6 +31,16 @@ pub enum RoadProfile {
         /// Elevations (m, up).
         r: Vec<f64>,
     },
+    /// A half-sine bump `r = height·sin(π·(x − start)/length)` for `start ≤ x ≤ start +
+    /// length`, 0 elsewhere (a negative height is a dip). Its slope jumps at both ends.
+    HalfSineBump {
+        /// Where the bump begins (m).
+        start: f64,
+        /// Its length along the road (m, > 0).
+        length: f64,
+        /// Its peak elevation (m, up).
+        height: f64,
+    },
 }
 
 impl RoadProfile {
@@ -113,6 +123,18 @@ impl RoadProfile {
                 let i = x.partition_point(|&xi| xi <= at).clamp(1, n - 1);
                 let t = (at - x[i - 1]) / (x[i] - x[i - 1]);
                 r[i - 1] + t * (r[i] - r[i - 1])
+            }
+            RoadProfile::HalfSineBump {
+                start,
+                length,
+                height,
+            } => {
+                let s = (at - start) / length;
+                if (0.0..=1.0).contains(&s) {
+                    height * (PI * s).sin()
+                } else {
+                    0.0
+                }
             }
         }
     }

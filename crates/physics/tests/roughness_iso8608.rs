@@ -22,7 +22,7 @@ fn spec(seed: u64) -> Iso8608 {
 fn elevations(p: &RoadProfile) -> (Vec<f64>, Vec<f64>) {
     match p {
         RoadProfile::Table { x, r } => (x.clone(), r.clone()),
-        RoadProfile::Flat => panic!("expected a table"),
+        other => panic!("expected a table, got {other:?}"),
     }
 }
 
