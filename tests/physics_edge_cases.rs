@@ -6,10 +6,10 @@
 mod fmi_support;
 
 use fmi_support::*;
+use vbi_physics::{AccelerationInput, BridgeConfig, Simulation, SimulationConfig};
 use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::variables::{Causality, VARIABLES};
-use vbi_physics::{AccelerationInput, BridgeConfig, Simulation, SimulationConfig};
 
 const DT: f64 = 1e-3;
 

@@ -13,12 +13,12 @@ use super::error::ModelError;
 use super::uri::resolve_resource;
 use super::values::Values;
 use super::variables::Vr;
+use std::path::Path;
 use vbi_physics::Iso8608;
 use vbi_physics::{
     BridgeConfig, NewmarkParams, RoadProfile, Section, SimulationConfig, SolvePath,
     TwoAxleVehicleConfig,
 };
-use std::path::Path;
 
 /// Largest number of road profile samples generated for a random profile.
 pub const MAX_PROFILE_SAMPLES: f64 = 1e7;

@@ -12,9 +12,7 @@
 //! rides on a very soft suspension: the axle loads (m_i + m3·D_j/D)·g then hardly change as
 //! the deck deflects (spring force changes k·w ≈ 1 N/m · 0.04 m = 0.04 N against 98 kN).
 use vbi_physics::mesh::{BeamSupports, Mesh};
-use vbi_physics::{
-    AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleVehicleConfig,
-};
+use vbi_physics::{AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleVehicleConfig};
 
 const LENGTH: f64 = 40.0;
 const SECTION: Section = Section::PAPER;

@@ -3,9 +3,7 @@
 //! - under a constant a0 on rigid ground the contact forces settle to R1x + R2x = −(m1+m2+m3)·a0
 //!   and the vertical load moves between the axles by the pitch equilibrium derived below.
 use vbi_physics::vehicle::two_axle;
-use vbi_physics::{
-    AccelerationInput, Simulation, SimulationConfig, TwoAxleVehicleConfig,
-};
+use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, TwoAxleVehicleConfig};
 
 #[test]
 fn static_axle_loads() {

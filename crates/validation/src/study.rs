@@ -8,11 +8,11 @@
 //! channels are compared sample by sample. A channel's difference is its largest absolute
 //! difference over the run divided by the reference channel's peak magnitude.
 use crate::cases::PaperCase;
+use crate::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
 use vbi_physics::config::SimulationConfig;
 use vbi_physics::coupled::{AccelerationInput, Simulation};
 use vbi_physics::error::PhysicsError;
 use vbi_physics::outputs::{DeckResponse, VehicleResponse};
-use crate::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
 
 /// Averaging window for the wheel and contact channels (s).
 pub const WINDOW: f64 = 0.02;

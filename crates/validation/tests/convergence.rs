@@ -10,9 +10,9 @@
 //!   makes the case smooth.
 //! - in the mesh: the midspan response of the paper's example 2 (case 1) under element
 //!   refinement, against 48 elements per span.
-use vbi_validation::cases::PaperCase;
 use vbi_physics::mesh::{BeamSupports, Mesh};
 use vbi_physics::{AccelerationInput, Section, Simulation, SimulationConfig};
+use vbi_validation::cases::PaperCase;
 
 /// Midspan deflection, body vertical displacement, pitch and longitudinal displacement at
 /// t = 0.6 s.

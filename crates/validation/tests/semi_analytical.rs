@@ -8,8 +8,8 @@
 //! --nocapture`.
 use std::time::Instant;
 
-use vbi_validation::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
 use vbi_physics::{BridgeConfig, PhysicsError, TwoAxleVehicleConfig};
+use vbi_validation::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
 
 const G: f64 = 9.81;
 

@@ -70,6 +70,8 @@ pub mod bridge;
 pub mod contact;
 pub mod vehicle;
 
+use bridge::BridgeIntegrator;
+use contact::{ContactForces, ContactSprings, Crossing, RoadDisplacement, WheelSupport};
 use vbi_physics::config::{BridgeConfig, SimulationConfig, TwoAxleVehicleConfig};
 use vbi_physics::error::PhysicsError;
 use vbi_physics::kinematics::AveragedMotion;
@@ -77,8 +79,6 @@ use vbi_physics::mesh::Mesh;
 use vbi_physics::newmark::NewmarkParams;
 use vbi_physics::outputs::{DeckResponse, Kin, VehicleResponse};
 use vbi_physics::roughness::RoadProfile;
-use bridge::BridgeIntegrator;
-use contact::{ContactForces, ContactSprings, Crossing, RoadDisplacement, WheelSupport};
 use vehicle::{Vec7, VehicleIntegrator};
 
 /// Everything the semi-theoretical scheme needs.
