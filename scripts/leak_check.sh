@@ -12,7 +12,7 @@ LIB="$PWD/${CARGO_TARGET_DIR:-target}/release/libvehicle_bridge.so"
 [[ "${CARGO_TARGET_DIR:-}" = /* ]] && LIB="$CARGO_TARGET_DIR/release/libvehicle_bridge.so"
 GUID=$(grep -o 'guid="[^"]*"' modelDescription/modelDescription.xml | head -1 | cut -d'"' -f2)
 BIN=$(mktemp -d)/leak_check
-gcc -O2 -Wall -Werror -o "$BIN" scripts/leak_check.c -ldl
+gcc -O2 -Wall -Werror -Itests/c -o "$BIN" scripts/leak_check.c -ldl
 echo "== valgrind, $N cycles"
 time valgrind --leak-check=full --show-leak-kinds=all --errors-for-leak-kinds=all \
     --error-exitcode=1 "$BIN" "$LIB" "$GUID" "$N"

@@ -9,15 +9,20 @@
 //! ```text
 //!   fmi2  ──►  model  ──►  physics
 //!   (C ABI,     (variable     (finite elements, Newmark, vehicles,
-//!    unsafe)     table, state  braking; no FMI, no unsafe)
-//!                machine)
+//!    unsafe,     table,        braking; no FMI, no unsafe)
+//!    state       lifecycle,
+//!    machine,    instance;
+//!    XML)        no FMI version)
 //! ```
 //!
-//! - [`physics`]: the finite-element core (frame bridge, moving wheel elements, spring-dampers,
-//!   lumped masses, rigid links, Newmark time stepping, the paper's semi-theoretical scheme).
-//! - [`model`]: FMI semantics in safe Rust: the variable table (the single source of truth of
-//!   the modelDescription), parameter validation, the state machine and FMU-state snapshots.
-//! - [`fmi2`]: the exported FMI 2.0 C functions, each a thin guarded delegation into [`model`].
+//! - [`vbi_physics`] (crates/physics): the finite-element core (frame bridge, moving wheel
+//!   elements, spring-dampers, lumped masses, rigid links, Newmark time stepping).
+//! - [`model`]: the FMU model in safe Rust, independent of the FMI version: the variable table
+//!   (the single source of truth of the modelDescription), parameter validation, the
+//!   lifecycle phases, the instance's operations and FMU-state snapshots.
+//! - [`fmi2`]: the FMI 2.0 adapter: the exported C functions (each a guarded delegation into
+//!   [`model`]), the FMI 2.0 state machine over the model's phases, the modelDescription.xml
+//!   writer and the generated C header.
 #![warn(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 

@@ -5,7 +5,7 @@
 //! Reference: FMI 2.0.4, section 4.2.4 "State Machine of Calling Sequence from Master to
 //! Slave" (the table of allowed calls per state), cross-checked with the `MASK_fmi2*` macros
 //! of modelica/Reference-FMUs `src/fmi2Functions.c`. The expected table below is written
-//! from the standard, NOT from the crate's own `state_machine.rs` masks; the FMU's documented
+//! from the standard, NOT from the crate's own masks in `src/fmi2/state_machine.rs`; the FMU's documented
 //! deviations (towards leniency) are listed separately in `DEVIATIONS`, each with its reason.
 //!
 //! States reached: instantiated, initializationMode, stepComplete, terminated, error.
@@ -24,8 +24,9 @@ mod fmi_support;
 use fmi_support::standard::*;
 use fmi_support::*;
 use vehicle_bridge::fmi2::exports::*;
+use vehicle_bridge::fmi2::state_machine::state_name;
 use vehicle_bridge::fmi2::types::*;
-use vehicle_bridge::model::state_machine::FmiState;
+use vehicle_bridge::model::Phase;
 
 /// Per-case resources: an FMU state taken right after instantiation and its bytes.
 struct Ctx {
@@ -34,21 +35,21 @@ struct Ctx {
     bytes: Vec<u8>,
 }
 
-fn drive(f: &Fmu, to: FmiState) {
-    if to == FmiState::Instantiated {
+fn drive(f: &Fmu, to: Phase) {
+    if to == Phase::Instantiated {
         return;
     }
     f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
     f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
-    if to == FmiState::InitializationMode {
+    if to == Phase::Initialization {
         return;
     }
     f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
     f.ok(f.step(0.0, 0.01));
     match to {
-        FmiState::StepComplete => {}
-        FmiState::Terminated => f.ok(unsafe { fmi2Terminate(f.c) }),
-        FmiState::Error => {
+        Phase::Stepping => {}
+        Phase::Terminated => f.ok(unsafe { fmi2Terminate(f.c) }),
+        Phase::Error => {
             // A wrong communication point: a master error that moves the slave to Error.
             assert_eq!(f.step(5.0, 0.01), fmi2Status::fmi2Error);
         }
@@ -94,7 +95,7 @@ fn call(name: &str, f: &mut Fmu, ctx: &mut Ctx) -> fmi2Status {
 }
 
 /// Runs one case; returns a description of the mismatch, if any.
-fn run_case(name: &str, state: FmiState) -> Option<String> {
+fn run_case(name: &str, state: Phase) -> Option<String> {
     let mut f = Fmu::new("matrix");
     let mut ctx = Ctx {
         state: std::ptr::null_mut(),
@@ -117,21 +118,24 @@ fn run_case(name: &str, state: FmiState) -> Option<String> {
         f.errors()[errors_before..].to_vec()
     };
     let allowed = fmu_allows(name, state);
-    let (want_status, want_state, want_text): (fmi2Status, Option<FmiState>, Option<String>) =
+    let (want_status, want_state, want_text): (fmi2Status, Option<Phase>, Option<String>) =
         if name == "fmi2FreeInstance" {
             (fmi2Status::fmi2OK, None, None)
         } else if !allowed {
             (
                 fmi2Status::fmi2Error,
-                Some(FmiState::Error),
-                Some(format!("{name} is not allowed in state {}", state.name())),
+                Some(Phase::Error),
+                Some(format!(
+                    "{name} is not allowed in state {}",
+                    state_name(state)
+                )),
             )
         } else {
             match allowed_outcome(name, state) {
                 Allowed::Ok(next) => (fmi2Status::fmi2OK, Some(next.unwrap_or(state)), None),
                 Allowed::Fails(text) => (
                     fmi2Status::fmi2Error,
-                    Some(FmiState::Error),
+                    Some(Phase::Error),
                     Some(text.to_string()),
                 ),
             }
@@ -166,7 +170,8 @@ fn run_case(name: &str, state: FmiState) -> Option<String> {
         }
     }
     drop(f); // fmi2FreeInstance
-    (!problems.is_empty()).then(|| format!("{name} in {}: {}", state.name(), problems.join("; ")))
+    (!problems.is_empty())
+        .then(|| format!("{name} in {}: {}", state_name(state), problems.join("; ")))
 }
 
 #[test]
@@ -216,7 +221,7 @@ fn get_after_set_without_do_step() {
     );
     f.ok(f.step(0.01, 0.01));
     assert!(f.real("vehicle.x") > x);
-    assert_eq!(phase(&f), FmiState::StepComplete);
+    assert_eq!(phase(&f), Phase::Stepping);
 }
 
 #[test]
@@ -244,7 +249,7 @@ fn terminate_after_error_is_refused_reset_recovers() {
         .last_error()
         .contains("fmi2Terminate is not allowed in state error"));
     f.ok(unsafe { fmi2Reset(f.c) });
-    assert_eq!(phase(&f), FmiState::Instantiated);
+    assert_eq!(phase(&f), Phase::Instantiated);
     f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
     f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
     f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
@@ -262,7 +267,7 @@ fn reset_after_error_gives_the_same_run_as_a_fresh_instance() {
     f.ok(f.set_real("a0", 3.0));
     f.ok(f.step(0.0, 0.05));
     assert_eq!(f.set_real("vehicle.m1", 5.0), fmi2Status::fmi2Error); // fixed parameter
-    assert_eq!(phase(&f), FmiState::Error);
+    assert_eq!(phase(&f), Phase::Error);
     f.ok(unsafe { fmi2Reset(f.c) });
     f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
     f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
@@ -287,7 +292,7 @@ fn free_instance_null_is_harmless() {
     // SAFETY: NULL is a valid argument (nothing to free).
     unsafe { fmi2FreeInstance(std::ptr::null_mut()) };
     let f = Fmu::new("after_null_free");
-    assert_eq!(phase(&f), FmiState::Instantiated);
+    assert_eq!(phase(&f), Phase::Instantiated);
 }
 
 #[test]
@@ -306,10 +311,10 @@ fn calls_after_terminate() {
     assert!(f
         .last_error()
         .contains("fmi2DoStep is not allowed in state terminated"));
-    assert_eq!(phase(&f), FmiState::Error);
+    assert_eq!(phase(&f), Phase::Error);
     // ... from which fmi2Reset recovers.
     f.ok(unsafe { fmi2Reset(f.c) });
-    assert_eq!(phase(&f), FmiState::Instantiated);
+    assert_eq!(phase(&f), Phase::Instantiated);
     // Terminating twice is refused too.
     let g = Fmu::ready("terminate_twice");
     g.ok(unsafe { fmi2Terminate(g.c) });
@@ -327,5 +332,5 @@ fn set_input_after_terminate_is_refused() {
     assert!(f
         .last_error()
         .contains("fmi2SetReal is not allowed in state terminated"));
-    assert_eq!(phase(&f), FmiState::Error);
+    assert_eq!(phase(&f), Phase::Error);
 }

@@ -1,8 +1,9 @@
 //! The committed modelDescription/modelDescription.xml must be exactly what the generator
 //! writes from the variable table (regenerate with
 //! `cargo run --bin gen_model_description -- modelDescription/modelDescription.xml`).
+use vehicle_bridge::fmi2::model_description::model_description_xml;
+use vehicle_bridge::model::guid;
 use vehicle_bridge::model::variables::VARIABLES;
-use vehicle_bridge::model::{guid, model_description_xml};
 
 #[test]
 fn committed_model_description_is_up_to_date() {

@@ -27,19 +27,20 @@ use fmi_support::*;
 use libfuzzer_sys::fuzz_target;
 use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::types::*;
-use vehicle_bridge::model::state_machine::FmiState;
+use vehicle_bridge::fmi2::state_machine::state_name;
+use vehicle_bridge::model::Phase;
 
 /// A snapshot the model knows about: the FMU's pointer and what restoring it must give.
 #[derive(Clone, Copy)]
 struct Slot {
     state: fmi2FMUstate,
-    phase: FmiState,
+    phase: Phase,
     time: f64,
 }
 
 /// The model: what the standard says the instance is.
 struct Model {
-    phase: FmiState,
+    phase: Phase,
     time: f64,
     slots: [Option<Slot>; 3],
 }
@@ -47,7 +48,7 @@ struct Model {
 impl Model {
     fn new() -> Model {
         Model {
-            phase: FmiState::Instantiated,
+            phase: Phase::Instantiated,
             time: 0.0,
             slots: [None; 3],
         }
@@ -57,7 +58,7 @@ impl Model {
 /// What one call is expected to do.
 struct Expect {
     status: fmi2Status,
-    phase: FmiState,
+    phase: Phase,
     message: Option<String>,
 }
 
@@ -89,8 +90,8 @@ impl Run<'_> {
         let allowed = fmu_allows(name, before);
         let refused = Expect {
             status: fmi2Status::fmi2Error,
-            phase: FmiState::Error,
-            message: Some(format!("{name} is not allowed in state {}", before.name())),
+            phase: Phase::Error,
+            message: Some(format!("{name} is not allowed in state {}", state_name(before))),
         };
         let mut expect = if allowed {
             match allowed_outcome(name, before) {
@@ -101,7 +102,7 @@ impl Run<'_> {
                 },
                 Allowed::Fails(text) => Expect {
                     status: fmi2Status::fmi2Error,
-                    phase: FmiState::Error,
+                    phase: Phase::Error,
                     message: Some(text.to_string()),
                 },
             }
@@ -193,7 +194,7 @@ impl Run<'_> {
                 "fmi2DoStep@wrongTime" => {
                     if allowed {
                         expect.status = fmi2Status::fmi2Error;
-                        expect.phase = FmiState::Error;
+                        expect.phase = Phase::Error;
                         expect.message = Some("does not match the instance time".into());
                     }
                     fmi2DoStep(c, self.model.time + 1.0, 1e-3, fmi2True)
@@ -204,7 +205,7 @@ impl Run<'_> {
                     self.model = Model::new();
                     expect = Expect {
                         status: fmi2Status::fmi2OK,
-                        phase: FmiState::Instantiated,
+                        phase: Phase::Instantiated,
                         message: None,
                     };
                     fmi2Status::fmi2OK
@@ -230,7 +231,7 @@ fuzz_target!(|data: &[u8]| {
         let Some((status, expect)) = run.call(op) else {
             continue; // the slot was empty: nothing called
         };
-        run.trace.push(format!("{op} [{}]", run.model.phase.name()));
+        run.trace.push(format!("{op} [{}]", state_name(run.model.phase)));
         if status != expect.status {
             run.fail(format!(
                 "{op}: status {status:?}, expected {:?}",

@@ -7,7 +7,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let xml = vehicle_bridge::model::model_description_xml();
+    let xml = vehicle_bridge::fmi2::model_description::model_description_xml();
     let result = match std::env::args_os().nth(1) {
         Some(path) => std::fs::write(&path, &xml),
         None => std::io::stdout().write_all(xml.as_bytes()),

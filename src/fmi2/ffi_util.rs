@@ -3,13 +3,11 @@
 //! Rules: an array with count 0 is valid whatever its pointer (even NULL); a NULL array with
 //! a non-zero count is an error; `slice::from_raw_parts` is never called on NULL; strings
 //! are copied into owned Rust strings (lossy UTF-8) before use.
-use crate::model::state_machine::Function;
 use crate::model::ModelError;
 use std::ffi::{c_char, CStr};
 
-fn null_array(function: Function, what: &str, n: usize) -> ModelError {
+fn null_array(what: &str, n: usize) -> ModelError {
     ModelError::Argument {
-        function: function.name(),
         reason: format!("{what} is NULL (or misaligned) but its length is {n}"),
     }
 }
@@ -19,17 +17,12 @@ fn null_array(function: Function, what: &str, n: usize) -> ModelError {
 /// # Safety
 /// If `n > 0` and `ptr` is not NULL, `ptr` must point to `n` initialized `T`s that stay valid
 /// and unmodified for `'a`.
-pub unsafe fn slice<'a, T>(
-    ptr: *const T,
-    n: usize,
-    function: Function,
-    what: &str,
-) -> Result<&'a [T], ModelError> {
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], ModelError> {
     if n == 0 {
         return Ok(&[]);
     }
     if ptr.is_null() || !ptr.is_aligned() {
-        return Err(null_array(function, what, n));
+        return Err(null_array(what, n));
     }
     // SAFETY: ptr is non-null and aligned; the caller guarantees n valid elements.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
@@ -43,14 +36,13 @@ pub unsafe fn slice<'a, T>(
 pub unsafe fn slice_mut<'a, T>(
     ptr: *mut T,
     n: usize,
-    function: Function,
     what: &str,
 ) -> Result<&'a mut [T], ModelError> {
     if n == 0 {
         return Ok(&mut []);
     }
     if ptr.is_null() || !ptr.is_aligned() {
-        return Err(null_array(function, what, n));
+        return Err(null_array(what, n));
     }
     // SAFETY: ptr is non-null and aligned; the caller guarantees n writable, unaliased elements.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
@@ -76,15 +68,9 @@ pub unsafe fn string(ptr: *const c_char) -> Option<String> {
 ///
 /// # Safety
 /// `ptr` must be NULL or valid for a write of one `T`.
-pub unsafe fn write<T>(
-    ptr: *mut T,
-    value: T,
-    function: Function,
-    what: &str,
-) -> Result<(), ModelError> {
+pub unsafe fn write<T>(ptr: *mut T, value: T, what: &str) -> Result<(), ModelError> {
     if ptr.is_null() || !ptr.is_aligned() {
         return Err(ModelError::Argument {
-            function: function.name(),
             reason: format!("{what} is NULL"),
         });
     }

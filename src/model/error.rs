@@ -1,22 +1,14 @@
 //! Errors of the FMI semantics layer. Each carries the data needed for a useful log
 //! message; the C layer turns them into `fmi2Error` (or `fmi2Fatal`) and logs the message.
-use super::state_machine::FmiState;
 use super::variables::VarType;
-use vbi_physics::PhysicsError;
 use std::fmt;
+use vbi_physics::PhysicsError;
 
 /// Everything that can go wrong in an FMI call.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModelError {
     /// An error of the physics core (parameter ranges, divergence, state mismatch).
     Physics(PhysicsError),
-    /// The function may not be called in the current state.
-    IllegalCall {
-        /// C function name.
-        function: &'static str,
-        /// State of the instance.
-        state: FmiState,
-    },
     /// A value reference that is not in the table.
     UnknownValueReference {
         /// The reference.
@@ -69,17 +61,14 @@ pub enum ModelError {
         /// What is wrong with it.
         reason: &'static str,
     },
-    /// A bad argument of a call (step size, communication point, null pointer, order).
+    /// A bad argument of a call (step size, communication point, null pointer, order); the
+    /// adapter names the function in its message.
     Argument {
-        /// C function name.
-        function: &'static str,
         /// What is wrong.
         reason: String,
     },
     /// A feature this FMU does not provide.
     Unsupported {
-        /// C function name.
-        function: &'static str,
         /// Why, with the relevant capability flag.
         reason: &'static str,
     },
@@ -89,10 +78,7 @@ pub enum ModelError {
         reason: String,
     },
     /// A call that needs the simulation before it exists.
-    NoSimulation {
-        /// C function name.
-        function: &'static str,
-    },
+    NoSimulation,
 }
 
 impl From<PhysicsError> for ModelError {
@@ -105,11 +91,6 @@ impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Physics(e) => write!(f, "{e}"),
-            Self::IllegalCall { function, state } => write!(
-                f,
-                "{function} is not allowed in state {} (see the FMI 2.0 co-simulation state machine)",
-                state.name()
-            ),
             Self::UnknownValueReference { vr, ty } => {
                 write!(f, "unknown value reference {vr} (of type {})", ty.name())
             }
@@ -126,12 +107,12 @@ impl fmt::Display for ModelError {
             }
             Self::Resource { reason } => write!(f, "resource error: {reason}"),
             Self::BadUri { uri, reason } => write!(f, "bad file URI \"{uri}\": {reason}"),
-            Self::Argument { function, reason } => write!(f, "{function}: {reason}"),
-            Self::Unsupported { function, reason } => write!(f, "{function} is not supported: {reason}"),
+            Self::Argument { reason } => write!(f, "{reason}"),
+            Self::Unsupported { reason } => write!(f, "not supported: {reason}"),
             Self::Snapshot { reason } => write!(f, "invalid FMU state: {reason}"),
-            Self::NoSimulation { function } => write!(
+            Self::NoSimulation => write!(
                 f,
-                "{function}: the simulation does not exist (it is built at fmi2EnterInitializationMode/fmi2ExitInitializationMode)"
+                "the simulation does not exist (it is built from the parameters when initialization ends, or at the first read of an output during it)"
             ),
         }
     }

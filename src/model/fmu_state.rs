@@ -1,7 +1,7 @@
-//! FMU-state snapshots (`fmi2GetFMUstate`) and their serialization.
+//! FMU-state snapshots and their serialization.
 //!
 //! A [`Snapshot`] is a plain clone: the physics [`State`] (if the simulation exists) plus the
-//! model's bookkeeping (FMI state, variable values, times, input slope). Serialized layout,
+//! model's bookkeeping (lifecycle phase, variable values, times, input slope). Serialized layout,
 //! all integers little-endian:
 //!
 //! ```text
@@ -13,12 +13,12 @@
 //! 66  n   payload
 //! ```
 //!
-//! Payload: FMI state code (u8); time, start time, last successful time, input slope (f64);
+//! Payload: phase code (u8, [`Phase::code`]); time, start time, last successful time, input slope (f64);
 //! stop time flag (u8) and value (f64); value count (u32) and the values (tag u8: 0 Real f64,
 //! 1 Integer i32, 2 Boolean u8, 3 String u32 length + UTF-8, 4 computed); physics flag (u8),
 //! then physics length (u64) and `State::encode` bytes.
 use super::error::ModelError;
-use super::state_machine::FmiState;
+use super::lifecycle::Phase;
 use super::values::{Value, Values};
 use vbi_physics::State;
 
@@ -32,8 +32,8 @@ const HEADER_LEN: usize = 8 + 4 + GUID_LEN + 8 + 8;
 /// Everything needed to continue a run from a communication point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
-    /// FMI state at the time of the snapshot.
-    pub phase: FmiState,
+    /// Lifecycle phase at the time of the snapshot.
+    pub phase: Phase,
     /// Variable values (parameters and input).
     pub values: Values,
     /// Current communication point (s).
@@ -236,17 +236,12 @@ impl<'a> Reader<'a> {
 
     fn snapshot(&mut self) -> Result<Snapshot, ModelError> {
         let code = self.u8()?;
-        // A snapshot can only be taken in a state the master can continue from: a forged one
-        // claiming startAndEnd, stepInProgress or fatal would leave an instance that cannot
-        // even be freed (regression_forged_state_phase).
-        let phase = FmiState::from_code(code)
-            .filter(|p| {
-                !matches!(
-                    p,
-                    FmiState::StartAndEnd | FmiState::StepInProgress | FmiState::Fatal
-                )
-            })
-            .ok_or_else(|| corrupt(format!("unknown or impossible FMI state code {code}")))?;
+        // A snapshot can only be taken in a phase the master can continue from: a forged one
+        // claiming fatal (or, in format 1's numbering, startAndEnd or stepInProgress) would
+        // leave an instance that cannot even be freed (regression_forged_state_phase).
+        let phase = Phase::from_code(code)
+            .filter(|p| *p != Phase::Fatal)
+            .ok_or_else(|| corrupt(format!("unknown or impossible phase code {code}")))?;
         let (time, start_time, last_successful_time, a0_slope) =
             (self.f64()?, self.f64()?, self.f64()?, self.f64()?);
         let has_stop = self.u8()? != 0;
@@ -288,7 +283,7 @@ mod tests {
 
     fn snap() -> Snapshot {
         Snapshot {
-            phase: FmiState::StepComplete,
+            phase: Phase::Stepping,
             values: Values::defaults(),
             time: 0.25,
             start_time: 0.0,

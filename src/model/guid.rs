@@ -1,7 +1,8 @@
 //! The GUID: a 128-bit FNV-1a hash of the variable table (names, types, causalities,
 //! variabilities, initials, starts, units) and the unit definitions, formatted
 //! `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. It changes whenever the table changes, so a
-//! modelDescription from another build is rejected at `fmi2Instantiate`.
+//! modelDescription from another build is rejected at instantiation. (FMI 2.0 calls it
+//! `guid`; FMI 3.0 would write the same text as `instantiationToken`.)
 use super::units::UNITS;
 use super::variables::{Start, VARIABLES};
 use std::fmt::Write;

@@ -1,41 +1,42 @@
 //! One FMU instance in safe Rust: the variable values, the physics [`Simulation`], the
-//! FMI state and the time bookkeeping. Every method returns a `Result`; the C layer checks
-//! the call against the state machine before calling, and moves the instance to `Error`
-//! when a method fails.
+//! lifecycle [`Phase`] and the time bookkeeping. The methods are the operations an FMI
+//! adapter maps its functions onto; every one returns a `Result`. The adapter checks a call
+//! against its version's state machine before calling, and moves the instance to
+//! [`Phase::Error`] (with [`Instance::fail`]) when a method fails.
 //!
 //! Choices where the standard leaves room:
-//! - Outputs are readable from `fmi2EnterInitializationMode` on. In initialization mode the
+//! - Outputs are readable from the start of initialization on. During initialization the
 //!   simulation is built (and validated) from the current parameter values on the first read
 //!   of an output, and rebuilt when a parameter changed since; the values read are those of
 //!   the t = 0 state (vehicle in static equilibrium on rigid ground). Parameters and the
-//!   input are readable in every readable state.
-//! - `fmi2ExitInitializationMode` (re)builds the simulation if a parameter changed since it
-//!   was built (or it was never built); parameter errors are reported there.
-//! - `fmi2DoStep` checks `currentCommunicationPoint` against the instance time within
-//!   `1e-9 * max(|t|, h)`; a step of `h < 1e-9 * solver.dt` only advances the time; the
-//!   input derivative set by `fmi2SetRealInputDerivatives` applies to the next step only.
+//!   input are readable in every phase the adapter allows reads in.
+//! - Ending initialization (re)builds the simulation if a parameter changed since it was
+//!   built (or it was never built); parameter errors are reported there.
+//! - A step checks its communication point against the instance time within
+//!   `1e-9 * max(|t|, h)`; a step of `h < 1e-9 * solver.dt` only advances the time; an input
+//!   derivative applies to the next step only.
 use super::error::ModelError;
 use super::fmu_state::Snapshot;
+use super::lifecycle::Phase;
 use super::logging::{Level, LogCategory, LogSettings, Message};
 use super::outputs::{output_kin, output_value};
 use super::params::build_config;
-use super::state_machine::FmiState;
 use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
 use super::variables::{Causality, VarType, Vr};
-use vbi_physics::{AccelerationInput, Simulation};
 use std::path::PathBuf;
+use vbi_physics::{AccelerationInput, Simulation};
 
-/// Relative tolerance on the communication point in `fmi2DoStep`.
+/// Relative tolerance on the communication point of a step.
 pub const TIME_TOLERANCE: f64 = 1e-9;
-/// Largest number of `solver.dt` substeps one `fmi2DoStep` may ask for.
+/// Largest number of `solver.dt` substeps one communication step may ask for.
 pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e9;
 
 /// The state of one FMU instance.
 pub struct Instance {
     name: String,
     resources: Option<PathBuf>,
-    phase: FmiState,
+    phase: Phase,
     values: Values,
     sim: Option<Simulation>,
     sim_values: Option<Values>,
@@ -44,19 +45,20 @@ pub struct Instance {
     stop_time: Option<f64>,
     last_successful_time: f64,
     a0_slope: f64,
-    /// Debug-logging switches (`fmi2SetDebugLogging`).
+    /// Debug-logging switches, set by the adapter.
     pub log: LogSettings,
     messages: Vec<Message>,
 }
 
 impl Instance {
-    /// A new instance in state `Instantiated`. An unusable `resource_location` is reported
-    /// as a warning: it matters only for a relative `road.profileFile`.
+    /// A new instance in phase `Instantiated`. `resource_location` is the `file:` URI of the
+    /// FMU's resources folder; an unusable one is reported as a warning: it matters only for
+    /// a relative `road.profileFile`.
     pub fn new(name: &str, resource_location: Option<&str>, logging_on: bool) -> Instance {
         let mut inst = Instance {
             name: name.to_string(),
             resources: None,
-            phase: FmiState::Instantiated,
+            phase: Phase::Instantiated,
             values: Values::defaults(),
             sim: None,
             sim_values: None,
@@ -81,7 +83,7 @@ impl Instance {
         inst
     }
 
-    /// The instance name given to `fmi2Instantiate`.
+    /// The instance name given at instantiation.
     pub fn name(&self) -> &str {
         &self.name
     }
@@ -91,18 +93,14 @@ impl Instance {
         self.resources.as_deref()
     }
 
-    /// The current FMI state.
-    pub fn phase(&self) -> FmiState {
+    /// The current lifecycle phase.
+    pub fn phase(&self) -> Phase {
         self.phase
     }
 
     /// Moves to `Error` (after a failed call) or `Fatal` (after a panic).
     pub fn fail(&mut self, fatal: bool) {
-        self.phase = if fatal {
-            FmiState::Fatal
-        } else {
-            FmiState::Error
-        };
+        self.phase = if fatal { Phase::Fatal } else { Phase::Error };
     }
 
     /// Current communication point (s).
@@ -110,7 +108,7 @@ impl Instance {
         self.time
     }
 
-    /// Last successful communication point (s), for `fmi2GetRealStatus`.
+    /// Last successful communication point (s).
     pub fn last_successful_time(&self) -> f64 {
         self.last_successful_time
     }
@@ -136,12 +134,10 @@ impl Instance {
         std::mem::take(&mut self.messages)
     }
 
-    /// `fmi2SetupExperiment`.
+    /// Sets the experiment's start time and, if defined, its stop time (s): the instance
+    /// time starts at `start`, and no step may go past `stop`.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
-        let arg = |reason: String| ModelError::Argument {
-            function: "fmi2SetupExperiment",
-            reason,
-        };
+        let arg = |reason: String| ModelError::Argument { reason };
         if !start.is_finite() {
             return Err(arg(format!("startTime = {start} is not finite")));
         }
@@ -159,16 +155,17 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2EnterInitializationMode`.
+    /// Enters initialization: parameters can still be set, outputs read their t = 0 values.
     pub fn enter_initialization_mode(&mut self) -> Result<(), ModelError> {
-        self.phase = FmiState::InitializationMode;
+        self.phase = Phase::Initialization;
         self.note(LogCategory::Events, Level::Ok, || {
             "entered initialization mode".into()
         });
         Ok(())
     }
 
-    /// `fmi2ExitInitializationMode`: builds the simulation (validating the parameters).
+    /// Ends initialization: builds the simulation (validating the parameters) if needed, puts
+    /// it at t = start time and enters phase `Stepping`.
     pub fn exit_initialization_mode(&mut self) -> Result<(), ModelError> {
         self.ensure_simulation()?;
         if let Some(sim) = self.sim.as_mut() {
@@ -176,20 +173,20 @@ impl Instance {
         }
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
-        self.phase = FmiState::StepComplete;
+        self.phase = Phase::Stepping;
         self.note(LogCategory::Events, Level::Ok, || {
             "initialization done, ready to step".into()
         });
         Ok(())
     }
 
-    /// `fmi2Terminate`.
+    /// Ends the run: phase `Terminated`, where values can still be read.
     pub fn terminate(&mut self) -> Result<(), ModelError> {
-        self.phase = FmiState::Terminated;
+        self.phase = Phase::Terminated;
         Ok(())
     }
 
-    /// `fmi2Reset`: back to `Instantiated` with the start values (logging settings kept).
+    /// Back to phase `Instantiated` with the start values (logging settings kept).
     pub fn reset(&mut self) -> Result<(), ModelError> {
         self.values = Values::defaults();
         self.sim = None;
@@ -199,7 +196,7 @@ impl Instance {
         self.stop_time = None;
         self.last_successful_time = 0.0;
         self.a0_slope = 0.0;
-        self.phase = FmiState::Instantiated;
+        self.phase = Phase::Instantiated;
         self.note(LogCategory::Events, Level::Ok, || {
             "reset to the instantiated state".into()
         });
@@ -241,42 +238,34 @@ impl Instance {
         Ok(v)
     }
 
-    /// `fmi2GetReal` of one variable.
+    /// The value of one Real variable; an output read before the simulation exists builds it
+    /// (its t = 0 value for the current parameters).
     pub fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
         let v = Self::lookup(vr, VarType::Real)?;
         if v.variable().spec.causality != Causality::Output {
             return Ok(self.values.real(v));
         }
-        if self.sim.is_none()
-            || matches!(
-                self.phase,
-                FmiState::Instantiated | FmiState::InitializationMode
-            )
-        {
-            // Outputs before initialization (also in Error reached before it): their t = 0
-            // values for the current parameters.
+        if self.sim.is_none() || self.phase.parameters_settable() {
+            // Outputs before initialization ends (also in Error reached before it): their
+            // t = 0 values for the current parameters.
             self.ensure_simulation()?;
         }
-        let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation {
-            function: "fmi2GetReal",
-        })?;
+        let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation)?;
         let a0 = self.values.real(Vr::A0);
-        output_value(v, sim, &self.values, a0).ok_or(ModelError::NoSimulation {
-            function: "fmi2GetReal",
-        })
+        output_value(v, sim, &self.values, a0).ok_or(ModelError::NoSimulation)
     }
 
-    /// `fmi2GetInteger` of one variable.
+    /// The value of one Integer variable.
     pub fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
         Self::lookup(vr, VarType::Integer).map(|v| self.values.integer(v))
     }
 
-    /// `fmi2GetBoolean` of one variable.
+    /// The value of one Boolean variable.
     pub fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
         Self::lookup(vr, VarType::Boolean).map(|v| self.values.boolean(v))
     }
 
-    /// `fmi2GetString` of one variable.
+    /// The value of one String variable.
     pub fn get_string(&self, vr: u32) -> Result<&str, ModelError> {
         Self::lookup(vr, VarType::String).map(|v| self.values.string(v))
     }
@@ -288,15 +277,10 @@ impl Instance {
                 name,
                 reason: "it is an output",
             }),
-            Causality::Parameter
-                if !matches!(
-                    self.phase,
-                    FmiState::Instantiated | FmiState::InitializationMode
-                ) =>
-            {
+            Causality::Parameter if !self.phase.parameters_settable() => {
                 Err(ModelError::NotSettable {
                     name,
-                    reason: "fixed parameters can only be set before fmi2ExitInitializationMode",
+                    reason: "fixed parameters can only be set before initialization ends",
                 })
             }
             _ => Ok(()),
@@ -318,38 +302,35 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2SetReal` of one variable (non-finite values are rejected).
+    /// Sets one Real variable (non-finite values are rejected).
     pub fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
         self.set(vr, VarType::Real, Value::Real(value))
     }
 
-    /// `fmi2SetInteger` of one variable.
+    /// Sets one Integer variable.
     pub fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
         self.set(vr, VarType::Integer, Value::Integer(value))
     }
 
-    /// `fmi2SetBoolean` of one variable.
+    /// Sets one Boolean variable.
     pub fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
         self.set(vr, VarType::Boolean, Value::Boolean(value))
     }
 
-    /// `fmi2SetString` of one variable.
+    /// Sets one String variable.
     pub fn set_string(&mut self, vr: u32, value: &str) -> Result<(), ModelError> {
         self.set(vr, VarType::String, Value::String(value.to_string()))
     }
 
-    /// `fmi2SetRealInputDerivatives` for one input: order 1 on `a0` sets its slope for the
-    /// next step (reset to 0 after it).
+    /// Sets a derivative of an input: order 1 of `a0` is its slope over the next step (reset
+    /// to 0 after it).
     pub fn set_input_derivative(
         &mut self,
         vr: u32,
         order: i32,
         value: f64,
     ) -> Result<(), ModelError> {
-        let arg = |reason: String| ModelError::Argument {
-            function: "fmi2SetRealInputDerivatives",
-            reason,
-        };
+        let arg = |reason: String| ModelError::Argument { reason };
         let v = Self::lookup(vr, VarType::Real)?;
         if v != Vr::A0 {
             return Err(arg(format!("{} is not a Real input", v.name())));
@@ -367,22 +348,17 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2GetRealOutputDerivatives` for one output: orders 1 and 2 of the displacement
-    /// outputs (vehicle.x, vehicle.v3/phi/v1/v2/u3/u1/u2, sensor[k].w/u).
+    /// A time derivative of one output: orders 1 and 2 of the displacement outputs
+    /// (vehicle.x, vehicle.v3/phi/v1/v2/u3/u1/u2, sensor[k].w/u).
     /// Before initialization (in Error reached before it) the t = 0 derivatives, as for
     /// [`Instance::get_real`].
     pub fn output_derivative(&mut self, vr: u32, order: i32) -> Result<f64, ModelError> {
-        let arg = |reason: String| ModelError::Argument {
-            function: "fmi2GetRealOutputDerivatives",
-            reason,
-        };
+        let arg = |reason: String| ModelError::Argument { reason };
         let v = Self::lookup(vr, VarType::Real)?;
         if self.sim.is_none() {
             self.ensure_simulation()?;
         }
-        let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation {
-            function: "fmi2GetRealOutputDerivatives",
-        })?;
+        let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation)?;
         let kin = output_kin(v, sim, &self.values).ok_or_else(|| {
             arg(format!(
                 "{} has no output derivatives (only displacement outputs do)",
@@ -399,19 +375,15 @@ impl Instance {
         }
     }
 
-    /// `fmi2DoStep`.
+    /// Advances the simulation from communication point `t` (which must be the instance
+    /// time) by `h` seconds, in substeps of at most `solver.dt`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        let arg = |reason: String| ModelError::Argument {
-            function: "fmi2DoStep",
-            reason,
-        };
+        let arg = |reason: String| ModelError::Argument { reason };
         let dt = self
             .sim
             .as_ref()
             .map(|s| s.config().dt)
-            .ok_or(ModelError::NoSimulation {
-                function: "fmi2DoStep",
-            })?;
+            .ok_or(ModelError::NoSimulation)?;
         if !(h.is_finite() && h > 0.0) {
             return Err(arg(format!(
                 "communicationStepSize = {h} must be finite and > 0"
@@ -442,9 +414,7 @@ impl Instance {
         };
         self.a0_slope = 0.0;
         if h >= TIME_TOLERANCE * dt {
-            let sim = self.sim.as_mut().ok_or(ModelError::NoSimulation {
-                function: "fmi2DoStep",
-            })?;
+            let sim = self.sim.as_mut().ok_or(ModelError::NoSimulation)?;
             sim.step(h, &[input])?;
         }
         self.time = t + h;
@@ -463,7 +433,7 @@ impl Instance {
         Ok(())
     }
 
-    /// `fmi2GetFMUstate`: a snapshot of everything needed to continue from here.
+    /// A snapshot of everything needed to continue from here (an FMU state).
     pub fn snapshot(&self) -> Snapshot {
         Snapshot {
             phase: self.phase,
@@ -477,8 +447,7 @@ impl Instance {
         }
     }
 
-    /// `fmi2GetFMUstate` into an existing snapshot: the same as [`Instance::snapshot`], reusing
-    /// the snapshot's buffers.
+    /// [`Instance::snapshot`] into an existing snapshot, reusing its buffers.
     pub fn snapshot_into(&self, out: &mut Snapshot) {
         out.phase = self.phase;
         out.values.clone_from(&self.values);
@@ -493,7 +462,7 @@ impl Instance {
         }
     }
 
-    /// `fmi2SetFMUstate`: continues from a snapshot, rebuilding the simulation first when the
+    /// Continues from a snapshot (phase included), rebuilding the simulation first when the
     /// snapshot's parameters differ from those the current one was built from.
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), ModelError> {
         match &snap.physics {

@@ -1,24 +1,24 @@
 //! Log categories and the debug-logging settings of an instance (safe data; the C layer
 //! calls the importer's logger).
 //!
-//! Rule: messages of status `fmi2Error`/`fmi2Fatal` are always passed to the logger, even
-//! with debug logging off (the standard asks for it); other messages only when debug logging
-//! is on and their category is enabled.
+//! Rule: messages of level Error and Fatal are always passed to the logger, even with debug
+//! logging off (the standard asks for it); other messages only when debug logging is on and
+//! their category is enabled.
 
 /// The log categories declared in the modelDescription.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum LogCategory {
     /// Events: state-machine transitions, rebuilding the simulation.
     Events,
-    /// Messages of status fmi2Warning.
+    /// Messages of status Warning.
     StatusWarning,
-    /// Messages of status fmi2Discard.
+    /// Messages of status Discard.
     StatusDiscard,
-    /// Messages of status fmi2Error.
+    /// Messages of status Error.
     StatusError,
-    /// Messages of status fmi2Fatal.
+    /// Messages of status Fatal.
     StatusFatal,
-    /// Every message.
+    /// Switches every category at once, when debug logging is set with this name.
     All,
     /// Every FMI call with its arguments.
     FmiCalls,
@@ -53,17 +53,23 @@ impl LogCategory {
         }
     }
 
-    /// Description for the modelDescription.
-    pub const fn description(self) -> &'static str {
+    /// Description for the modelDescription. The status categories name a status in the
+    /// FMI version's terms: `status_prefix` is that version's prefix of status names
+    /// (`"fmi2"` gives `fmi2Warning`).
+    pub fn description(self, status_prefix: &str) -> String {
+        let status = |name: &str, always: bool| {
+            let note = if always { " (always logged)" } else { "" };
+            format!("Messages with status {status_prefix}{name}{note}")
+        };
         match self {
-            Self::Events => "State-machine transitions and simulation (re)builds",
-            Self::StatusWarning => "Messages with status fmi2Warning",
-            Self::StatusDiscard => "Messages with status fmi2Discard",
-            Self::StatusError => "Messages with status fmi2Error (always logged)",
-            Self::StatusFatal => "Messages with status fmi2Fatal (always logged)",
-            Self::All => "All messages",
-            Self::FmiCalls => "Every FMI function call with its arguments",
-            Self::Solver => "Solver diagnostics: substeps, factorizations, steps",
+            Self::Events => "State-machine transitions and simulation (re)builds".into(),
+            Self::StatusWarning => status("Warning", false),
+            Self::StatusDiscard => status("Discard", false),
+            Self::StatusError => status("Error", true),
+            Self::StatusFatal => status("Fatal", true),
+            Self::All => "All messages".into(),
+            Self::FmiCalls => "Every FMI function call with its arguments".into(),
+            Self::Solver => "Solver diagnostics: substeps, factorizations, steps".into(),
         }
     }
 
@@ -73,16 +79,17 @@ impl LogCategory {
     }
 }
 
-/// Severity of a message, mirroring `fmi2Status`.
+/// Severity of a message: the status it is logged with (the adapter maps it to its FMI
+/// version's status type).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Level {
-    /// Information (fmi2OK).
+    /// Information, status OK.
     Ok,
-    /// fmi2Warning.
+    /// Something is not quite right; the computation continues.
     Warning,
-    /// fmi2Error.
+    /// The call failed; the instance is in phase Error.
     Error,
-    /// fmi2Fatal.
+    /// An internal error; the instance is unusable.
     Fatal,
 }
 
@@ -93,14 +100,14 @@ pub struct LogSettings {
 }
 
 impl LogSettings {
-    /// Logging as given to `fmi2Instantiate(loggingOn)`: every category on or off.
+    /// Logging as given at instantiation (`loggingOn`): every category on or off.
     pub fn new(logging_on: bool) -> Self {
         LogSettings {
             enabled: [logging_on; CATEGORIES.len()],
         }
     }
 
-    /// `fmi2SetDebugLogging`: with no categories, switches every category to `on`;
+    /// Sets debug logging: with no categories, switches every category to `on`;
     /// otherwise switches the named ones (`logAll` = all). An unknown name is an error (the
     /// name is returned) and leaves the settings unchanged.
     pub fn set(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
@@ -133,11 +140,12 @@ impl LogSettings {
 /// One message produced by the model layer, drained and sent by the C layer after the call.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Message {
-    /// Category.
+    /// The category it is logged under (for warnings and errors the adapter sends the
+    /// status category instead).
     pub category: LogCategory,
-    /// Severity.
+    /// The status it is logged with.
     pub level: Level,
-    /// Text.
+    /// The message, plain text (never a format string).
     pub text: String,
 }
 

@@ -114,7 +114,7 @@ pub fn resolve_resource(name: &str, resources: Option<&Path>) -> Result<PathBuf,
         Some(dir) => Ok(dir.join(as_path)),
         None => Err(ModelError::Resource {
             reason: format!(
-                "road.profileFile = \"{name}\" is relative, but fmi2Instantiate got no usable fmuResourceLocation"
+                "road.profileFile = \"{name}\" is relative, but the instance got no usable resource location (fmuResourceLocation)"
             ),
         }),
     }

@@ -1,6 +1,6 @@
 //! The FMI 2.0 Co-Simulation calling-sequence rules as the STANDARD states them (FMI 2.0.4,
 //! section 4.2.4), written independently of the crate's own masks in
-//! `src/model/state_machine.rs`, plus the FMU's documented deviations. Shared by the call
+//! `src/fmi2/state_machine.rs`, plus the FMU's documented deviations. Shared by the call
 //! matrix (tests/fmi_call_matrix.rs) and the call-sequence fuzz target
 //! (fuzz/fuzz_targets/call_sequence.rs), which both check the FMU against these rules.
 use super::{vr, Fmu};
@@ -8,15 +8,15 @@ use std::ffi::c_char;
 use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::guard::Component;
 use vehicle_bridge::fmi2::types::*;
-use vehicle_bridge::model::state_machine::FmiState;
+use vehicle_bridge::model::Phase;
 
 /// The reachable states, in the column order of the tables below.
-pub const STATES: [FmiState; 5] = [
-    FmiState::Instantiated,
-    FmiState::InitializationMode,
-    FmiState::StepComplete,
-    FmiState::Terminated,
-    FmiState::Error,
+pub const STATES: [Phase; 5] = [
+    Phase::Instantiated,
+    Phase::Initialization,
+    Phase::Stepping,
+    Phase::Terminated,
+    Phase::Error,
 ];
 
 /// FMI 2.0 section 4.2.4, Co-Simulation: "x" = the function may be called in that state.
@@ -57,48 +57,44 @@ pub const STANDARD: &[(&str, &str)] = &[
 
 /// The FMU's documented deviations from `STANDARD` (all: allowed where the standard is
 /// silent or forbids), see the comments on `READABLE` and the module doc of
-/// `src/model/state_machine.rs`.
-pub const DEVIATIONS: &[(&str, FmiState, &str)] = &[
+/// `src/fmi2/state_machine.rs`.
+pub const DEVIATIONS: &[(&str, Phase, &str)] = &[
     // READABLE includes Instantiated: masters read start values (and outputs) there.
-    (
-        "fmi2GetReal",
-        FmiState::Instantiated,
-        "reads in instantiated",
-    ),
+    ("fmi2GetReal", Phase::Instantiated, "reads in instantiated"),
     (
         "fmi2GetInteger",
-        FmiState::Instantiated,
+        Phase::Instantiated,
         "reads in instantiated",
     ),
     (
         "fmi2GetBoolean",
-        FmiState::Instantiated,
+        Phase::Instantiated,
         "reads in instantiated",
     ),
     (
         "fmi2GetString",
-        FmiState::Instantiated,
+        Phase::Instantiated,
         "reads in instantiated",
     ),
     // Same READABLE mask; the call still fails, as "not supported".
     (
         "fmi2GetDirectionalDerivative",
-        FmiState::Instantiated,
+        Phase::Instantiated,
         "READABLE mask",
     ),
     // Status getters also in Error, to inspect a failed run.
-    ("fmi2GetStatus", FmiState::Error, "status in error"),
-    ("fmi2GetRealStatus", FmiState::Error, "status in error"),
-    ("fmi2GetIntegerStatus", FmiState::Error, "status in error"),
-    ("fmi2GetBooleanStatus", FmiState::Error, "status in error"),
-    ("fmi2GetStringStatus", FmiState::Error, "status in error"),
+    ("fmi2GetStatus", Phase::Error, "status in error"),
+    ("fmi2GetRealStatus", Phase::Error, "status in error"),
+    ("fmi2GetIntegerStatus", Phase::Error, "status in error"),
+    ("fmi2GetBooleanStatus", Phase::Error, "status in error"),
+    ("fmi2GetStringStatus", Phase::Error, "status in error"),
 ];
 
-fn column(s: FmiState) -> usize {
+fn column(s: Phase) -> usize {
     STATES.iter().position(|x| *x == s).unwrap()
 }
 
-pub fn standard_allows(f: &str, s: FmiState) -> bool {
+pub fn standard_allows(f: &str, s: Phase) -> bool {
     let row = STANDARD
         .iter()
         .find(|(n, _)| *n == f)
@@ -107,12 +103,12 @@ pub fn standard_allows(f: &str, s: FmiState) -> bool {
     row.as_bytes()[column(s)] == b'x'
 }
 
-pub fn fmu_allows(f: &str, s: FmiState) -> bool {
+pub fn fmu_allows(f: &str, s: Phase) -> bool {
     standard_allows(f, s) || DEVIATIONS.iter().any(|(n, st, _)| *n == f && *st == s)
 }
 
 /// The instance's FMI state, read through the component (the test links the rlib).
-pub fn phase(f: &Fmu) -> FmiState {
+pub fn phase(f: &Fmu) -> Phase {
     // SAFETY: f.c is a live component created by fmi2Instantiate.
     unsafe { (*f.c.cast::<Component>()).instance.phase() }
 }
@@ -121,7 +117,7 @@ pub fn phase(f: &Fmu) -> FmiState {
 #[derive(Clone, Copy, PartialEq, Debug)]
 pub enum Allowed {
     /// fmi2OK, then the instance is in this state (None: unchanged).
-    Ok(Option<FmiState>),
+    Ok(Option<Phase>),
     /// fmi2Error for a reason other than the state machine (message contains the text).
     Fails(&'static str),
 }
@@ -129,18 +125,16 @@ pub enum Allowed {
 /// The standard's outcome of an allowed call with the valid arguments the matrix uses (see
 /// `call` in tests/fmi_call_matrix.rs), in `state`. fmi2SetFMUstate restores an FMU state
 /// taken right after instantiation; callers restoring another state override that case.
-pub fn allowed_outcome(name: &str, state: FmiState) -> Allowed {
+pub fn allowed_outcome(name: &str, state: Phase) -> Allowed {
     use Allowed::*;
     match name {
-        "fmi2EnterInitializationMode" => Ok(Some(FmiState::InitializationMode)),
-        "fmi2ExitInitializationMode" => Ok(Some(FmiState::StepComplete)),
-        "fmi2Terminate" => Ok(Some(FmiState::Terminated)),
-        "fmi2Reset" => Ok(Some(FmiState::Instantiated)),
+        "fmi2EnterInitializationMode" => Ok(Some(Phase::Initialization)),
+        "fmi2ExitInitializationMode" => Ok(Some(Phase::Stepping)),
+        "fmi2Terminate" => Ok(Some(Phase::Terminated)),
+        "fmi2Reset" => Ok(Some(Phase::Instantiated)),
         // The FMU state was taken right after instantiation.
-        "fmi2SetFMUstate" => Ok(Some(FmiState::Instantiated)),
-        "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString"
-            if state == FmiState::StepComplete =>
-        {
+        "fmi2SetFMUstate" => Ok(Some(Phase::Instantiated)),
+        "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" if state == Phase::Stepping => {
             // variability = fixed: settable only before fmi2ExitInitializationMode.
             Fails("cannot be set: fixed parameters")
         }
