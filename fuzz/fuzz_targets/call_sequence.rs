@@ -26,8 +26,8 @@ use fmi_support::standard::{
 use fmi_support::*;
 use libfuzzer_sys::fuzz_target;
 use vehicle_bridge::fmi2::exports::*;
-use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::fmi2::state_machine::state_name;
+use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::Phase;
 
 /// A snapshot the model knows about: the FMU's pointer and what restoring it must give.
@@ -91,7 +91,10 @@ impl Run<'_> {
         let refused = Expect {
             status: fmi2Status::fmi2Error,
             phase: Phase::Error,
-            message: Some(format!("{name} is not allowed in state {}", state_name(before))),
+            message: Some(format!(
+                "{name} is not allowed in state {}",
+                state_name(before)
+            )),
         };
         let mut expect = if allowed {
             match allowed_outcome(name, before) {
@@ -231,7 +234,8 @@ fuzz_target!(|data: &[u8]| {
         let Some((status, expect)) = run.call(op) else {
             continue; // the slot was empty: nothing called
         };
-        run.trace.push(format!("{op} [{}]", state_name(run.model.phase)));
+        run.trace
+            .push(format!("{op} [{}]", state_name(run.model.phase)));
         if status != expect.status {
             run.fail(format!(
                 "{op}: status {status:?}, expected {:?}",
