@@ -1,102 +1,47 @@
-//! The FMI 2.0 Co-Simulation state machine as data (FMI 2.0.4, section 4.2.4).
+//! The FMI 2.0 Co-Simulation state machine (FMI 2.0.4, section 4.2.4) over the model's
+//! lifecycle [`Phase`]s.
 //!
-//! Each [`FmiState`] is one bit; each [`Function`] has the mask of the states in which it may
-//! be called (as the Reference-FMUs do with `MASK_fmi2DoStep`). The guard of the C layer
-//! checks `function.mask() & state.bit() != 0` before running a call.
+//! Each [`Function`] has the mask of the phases in which it may be called (as the
+//! Reference-FMUs do with `MASK_fmi2DoStep`); the guard checks
+//! `function.allowed_in(phase)` before running a call. The standard's states map one to one
+//! onto the phases this FMU enters ([`state_name`]); its other states (startAndEnd,
+//! stepInProgress, stepFailed, stepCanceled) are never entered (no asynchronous steps, no
+//! discarded steps), so no mask needs them.
 //!
 //! Deviations from the standard's table, all towards leniency and documented here:
-//! the `fmi2Get*Status` functions and `fmi2GetFMUstate`/serialization are also allowed in
-//! `Error` (to inspect and save a failed run), and `fmi2FreeInstance` also in `Fatal` (freeing
-//! Rust memory is always safe).
+//! the `fmi2Get*` value functions are also allowed in `instantiated` (see [`READABLE`]), the
+//! `fmi2Get*Status` functions and `fmi2GetFMUstate`/serialization also in `error` (to inspect
+//! and save a failed run), and `fmi2FreeInstance` also in `fatal` (freeing Rust memory is
+//! always safe).
+use crate::model::lifecycle::Phase;
 
-/// The states of an FMI 2.0 Co-Simulation slave.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum FmiState {
-    /// Not yet instantiated (or freed).
-    StartAndEnd,
-    /// After `fmi2Instantiate`, before `fmi2EnterInitializationMode`.
-    Instantiated,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode,
-    /// Ready for `fmi2DoStep` (slave initialized).
-    StepComplete,
-    /// An asynchronous step is running (never entered: canRunAsynchronuously = false).
-    StepInProgress,
-    /// A step returned `fmi2Discard` (never entered by this FMU).
-    StepFailed,
-    /// A step was cancelled (never entered by this FMU).
-    StepCanceled,
-    /// After `fmi2Terminate`.
-    Terminated,
-    /// After any call returned `fmi2Error`.
-    Error,
-    /// After a call returned `fmi2Fatal` (an internal panic).
-    Fatal,
-}
-
-impl FmiState {
-    /// The state's bit in a [`Function::mask`].
-    pub const fn bit(self) -> u32 {
-        1 << (self as u32)
-    }
-
-    /// The state's name as in the standard's state diagram.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Self::StartAndEnd => "startAndEnd",
-            Self::Instantiated => "instantiated",
-            Self::InitializationMode => "initializationMode",
-            Self::StepComplete => "stepComplete",
-            Self::StepInProgress => "stepInProgress",
-            Self::StepFailed => "stepFailed",
-            Self::StepCanceled => "stepCanceled",
-            Self::Terminated => "terminated",
-            Self::Error => "error",
-            Self::Fatal => "fatal",
-        }
-    }
-
-    /// Stable one-byte code, used by FMU-state serialization.
-    pub const fn code(self) -> u8 {
-        self as u8
-    }
-
-    /// Inverse of [`FmiState::code`].
-    pub const fn from_code(code: u8) -> Option<FmiState> {
-        Some(match code {
-            0 => Self::StartAndEnd,
-            1 => Self::Instantiated,
-            2 => Self::InitializationMode,
-            3 => Self::StepComplete,
-            4 => Self::StepInProgress,
-            5 => Self::StepFailed,
-            6 => Self::StepCanceled,
-            7 => Self::Terminated,
-            8 => Self::Error,
-            9 => Self::Fatal,
-            _ => return None,
-        })
-    }
-}
-
-const INSTANTIATED: u32 = FmiState::Instantiated.bit();
-const INIT: u32 = FmiState::InitializationMode.bit();
-const COMPLETE: u32 = FmiState::StepComplete.bit();
-const IN_PROGRESS: u32 = FmiState::StepInProgress.bit();
-const FAILED: u32 = FmiState::StepFailed.bit();
-const CANCELED: u32 = FmiState::StepCanceled.bit();
-const TERMINATED: u32 = FmiState::Terminated.bit();
-const ERROR: u32 = FmiState::Error.bit();
-const FATAL: u32 = FmiState::Fatal.bit();
+const INSTANTIATED: u32 = Phase::Instantiated.bit();
+const INIT: u32 = Phase::Initialization.bit();
+const COMPLETE: u32 = Phase::Stepping.bit();
+const TERMINATED: u32 = Phase::Terminated.bit();
+const ERROR: u32 = Phase::Error.bit();
+const FATAL: u32 = Phase::Fatal.bit();
 
 /// States reachable after instantiation, except the failure states.
-const ALIVE: u32 = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED;
+const ALIVE: u32 = INSTANTIATED | INIT | COMPLETE | TERMINATED;
 /// States in which variables can be read. FMI 2.0 lists no fmi2Get* in Instantiated, but
 /// masters read start values there to show them (and some read outputs); refusing would move
 /// the instance to Error over a harmless read, so reads are answered there too.
-const READABLE: u32 = INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR;
+pub const READABLE: u32 = ALIVE | ERROR;
 /// States in which inputs and parameters can be set.
 const SETTABLE: u32 = INSTANTIATED | INIT | COMPLETE;
+
+/// The name of the FMI 2.0 Co-Simulation state a phase is, as in the standard's diagram.
+pub const fn state_name(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Instantiated => "instantiated",
+        Phase::Initialization => "initializationMode",
+        Phase::Stepping => "stepComplete",
+        Phase::Terminated => "terminated",
+        Phase::Error => "error",
+        Phase::Fatal => "fatal",
+    }
+}
 
 /// Every FMI 2.0 function that takes an instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -173,14 +118,14 @@ impl Function {
         }
     }
 
-    /// The states in which the function may be called (bits of [`FmiState::bit`]).
+    /// The phases in which the function may be called (bits of [`Phase::bit`]).
     pub const fn mask(self) -> u32 {
         match self {
             Self::SetDebugLogging => ALIVE | ERROR,
             Self::FreeInstance => ALIVE | ERROR | FATAL,
             Self::SetupExperiment | Self::EnterInitializationMode => INSTANTIATED,
             Self::ExitInitializationMode => INIT,
-            Self::Terminate => COMPLETE | FAILED,
+            Self::Terminate => COMPLETE,
             Self::Reset => ALIVE | ERROR,
             Self::GetReal | Self::GetInteger | Self::GetBoolean | Self::GetString => READABLE,
             Self::SetReal | Self::SetInteger | Self::SetBoolean | Self::SetString => SETTABLE,
@@ -192,20 +137,21 @@ impl Function {
             | Self::DeSerializeFmuState => ALIVE | ERROR,
             Self::GetDirectionalDerivative => READABLE,
             Self::SetRealInputDerivatives => SETTABLE,
-            Self::GetRealOutputDerivatives => COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+            Self::GetRealOutputDerivatives => COMPLETE | TERMINATED | ERROR,
             Self::DoStep => COMPLETE,
-            Self::CancelStep => IN_PROGRESS,
+            // Only in stepInProgress, which this FMU never enters (canRunAsynchronuously = false).
+            Self::CancelStep => 0,
             Self::GetStatus
             | Self::GetRealStatus
             | Self::GetIntegerStatus
             | Self::GetBooleanStatus
-            | Self::GetStringStatus => COMPLETE | IN_PROGRESS | FAILED | TERMINATED | ERROR,
+            | Self::GetStringStatus => COMPLETE | TERMINATED | ERROR,
         }
     }
 
-    /// Whether the function may be called in `state`.
-    pub const fn allowed_in(self, state: FmiState) -> bool {
-        self.mask() & state.bit() != 0
+    /// Whether the function may be called in `phase`.
+    pub const fn allowed_in(self, phase: Phase) -> bool {
+        self.mask() & phase.bit() != 0
     }
 }
 
@@ -214,23 +160,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn codes_round_trip() {
-        for code in 0..10u8 {
-            let s = FmiState::from_code(code).unwrap();
-            assert_eq!(s.code(), code);
-        }
-        assert_eq!(FmiState::from_code(10), None);
-    }
-
-    #[test]
     fn do_step_only_when_step_complete() {
-        assert!(Function::DoStep.allowed_in(FmiState::StepComplete));
-        for s in [
-            FmiState::Instantiated,
-            FmiState::InitializationMode,
-            FmiState::Error,
-        ] {
-            assert!(!Function::DoStep.allowed_in(s));
+        for p in Phase::ALL {
+            assert_eq!(
+                Function::DoStep.allowed_in(p),
+                p == Phase::Stepping,
+                "{p:?}"
+            );
         }
     }
 
@@ -247,7 +183,7 @@ mod tests {
             Function::GetStatus,
         ]
         .into_iter()
-        .filter(|f| f.allowed_in(FmiState::Error))
+        .filter(|f| f.allowed_in(Phase::Error))
         .collect();
         assert_eq!(
             allowed,
