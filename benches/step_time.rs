@@ -21,7 +21,7 @@ use std::time::Instant;
 use vbi_physics::mesh::W;
 use vbi_physics::sparse::Cholesky;
 use vbi_physics::{
-    AccelerationInput, BridgeConfig, Simulation, SimulationConfig, SolvePath, TwoAxleVehicleConfig,
+    AccelerationInput, BridgeConfig, Simulation, SimulationConfig, SolvePath, VehicleConfig,
 };
 
 const A0: f64 = -2.0;
@@ -74,7 +74,7 @@ fn config(
     }
     cfg.solve_path = path;
     cfg.vehicles = (0..n_vehicles)
-        .map(|k| TwoAxleVehicleConfig {
+        .map(|k| VehicleConfig {
             // Example 2: the paper's start (front wheel entering). Viaducts: one vehicle every
             // 100 m from x = 50 m, both axles on the deck.
             x0: if n_spans == 3 {
@@ -83,7 +83,7 @@ fn config(
                 50.0 + 100.0 * k as f64
             },
             v0: V0,
-            ..TwoAxleVehicleConfig::paper()
+            ..VehicleConfig::paper()
         })
         .collect();
     cfg

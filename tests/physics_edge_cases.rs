@@ -6,10 +6,10 @@
 mod fmi_support;
 
 use fmi_support::*;
+use vbi_physics::{AccelerationInput, BridgeConfig, Simulation, SimulationConfig};
 use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::variables::{Causality, VARIABLES};
-use vbi_physics::{AccelerationInput, BridgeConfig, Simulation, SimulationConfig};
 
 const DT: f64 = 1e-3;
 
@@ -26,7 +26,7 @@ fn config(v0: f64, x0: f64, zeta: f64) -> SimulationConfig {
 }
 
 fn mass(cfg: &SimulationConfig) -> f64 {
-    cfg.vehicles[0].total_mass()
+    cfg.vehicles[0].two_axle().unwrap().total_mass()
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -43,7 +43,7 @@ fn brakes_to_a_stop_on_the_deck_and_starts_again() {
     let mut fx = Vec::new();
     for k in 0..2000 {
         sim.step(DT, &[AccelerationInput::held(-5.0)]).unwrap();
-        let v = sim.vehicle(0);
+        let v = sim.vehicle(0).two_axle();
         if k >= 1500 {
             fx.push(v.r1x + v.r2x);
         }
@@ -55,7 +55,7 @@ fn brakes_to_a_stop_on_the_deck_and_starts_again() {
         "braking {} vs {braking}",
         mean(&fx)
     );
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     assert!(v.motion.v.abs() < 1e-9, "v = {}", v.motion.v);
     let x_stop = v.motion.d;
     assert!((x_stop - 25.0).abs() < 1e-9, "x = {x_stop}");
@@ -65,7 +65,7 @@ fn brakes_to_a_stop_on_the_deck_and_starts_again() {
     for k in 0..5000 {
         let a0 = if k % 2 == 0 { -5.0 } else { 0.0 };
         sim.step(DT, &[AccelerationInput::held(a0)]).unwrap();
-        let v = sim.vehicle(0);
+        let v = sim.vehicle(0).two_axle();
         assert_eq!(v.motion.d, x_stop, "moved while stopped at step {k}");
         assert_eq!(v.motion.v, 0.0);
         if k >= 4000 {
@@ -84,7 +84,7 @@ fn brakes_to_a_stop_on_the_deck_and_starts_again() {
     for _ in 0..1000 {
         sim.step(DT, &[AccelerationInput::held(2.0)]).unwrap();
     }
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     assert!((v.motion.v - 2.0).abs() < 1e-9);
     assert!((v.motion.d - (x_stop + 1.0)).abs() < 1e-9);
 }
@@ -97,18 +97,18 @@ fn starts_from_rest() {
     // At rest with a0 = 0: nothing moves along X.
     for _ in 0..200 {
         sim.step(DT, &[AccelerationInput::held(0.0)]).unwrap();
-        assert_eq!(sim.vehicle(0).motion.d, 20.0);
+        assert_eq!(sim.vehicle(0).two_axle().motion.d, 20.0);
     }
     let mut fx = Vec::new();
     for k in 0..2000 {
         sim.step(DT, &[AccelerationInput::held(2.0)]).unwrap();
-        let v = sim.vehicle(0);
+        let v = sim.vehicle(0).two_axle();
         if k >= 1000 {
             fx.push(v.r1x + v.r2x);
         }
         assert!(v.r1.is_finite() && v.r2.is_finite());
     }
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     // x = 20 + t^2, v = 2 t after t = 2 s.
     assert!((v.motion.d - 24.0).abs() < 1e-9, "x = {}", v.motion.d);
     assert!((v.motion.v - 4.0).abs() < 1e-9);
@@ -123,7 +123,7 @@ fn starts_from_rest() {
 #[test]
 fn leaves_the_deck_and_keeps_going() {
     let cfg = config(30.0, 0.0, 0.05);
-    let v_cfg = cfg.vehicles[0].clone();
+    let v_cfg = cfg.vehicles[0].two_axle().unwrap().clone();
     let g = cfg.g;
     let deck = cfg.bridge.deck_length();
     let mut sim = Simulation::new(cfg).unwrap();
@@ -144,13 +144,13 @@ fn leaves_the_deck_and_keeps_going() {
         if j >= 2500 {
             late = late.max(w.abs());
             w_late.push(w);
-            let v = sim.vehicle(0);
+            let v = sim.vehicle(0).two_axle();
             r1.push(v.r1);
             r2.push(v.r2);
             rx.push(v.r1x + v.r2x);
         }
     }
-    assert!(sim.vehicle(0).motion.d > deck + v_cfg.wheel_base() + 80.0);
+    assert!(sim.vehicle(0).two_axle().motion.d > deck + v_cfg.wheel_base() + 80.0);
     // Free vibration of the damped deck: the amplitude decays, about zero (unloaded).
     println!(
         "deck midspan amplitude after leaving: first 0.5 s {early:.3e} m, last 0.5 s {late:.3e} m"
@@ -190,7 +190,7 @@ fn a0_switching_sign_every_step_stays_bounded() {
     for k in 0..2500 {
         let a0 = if k % 2 == 0 { 5.0 } else { -5.0 };
         sim.step(DT, &[AccelerationInput::held(a0)]).unwrap();
-        let v = sim.vehicle(0);
+        let v = sim.vehicle(0).two_axle();
         for x in [
             v.motion.d, v.motion.v, v.v3.d, v.phi.d, v.u3.d, v.u1.d, v.r1, v.r2, v.r1x, v.r2x,
         ] {
@@ -213,12 +213,12 @@ fn a0_switching_sign_every_step_stays_bounded() {
 #[test]
 fn newmark_constants_outside_the_stable_range_are_rejected() {
     for (beta, gamma, name) in [
-        (0.25, 0.4, "solver.gamma"),
-        (0.25, 1.1, "solver.gamma"),
-        (0.25, f64::NAN, "solver.gamma"),
-        (0.2, 0.5, "solver.beta"),
-        (0.3, 0.7, "solver.beta"), // beta < (0.7 + 0.5)^2 / 4 = 0.36
-        (1.5, 0.5, "solver.beta"),
+        (0.25, 0.4, "Newmark gamma"),
+        (0.25, 1.1, "Newmark gamma"),
+        (0.25, f64::NAN, "Newmark gamma"),
+        (0.2, 0.5, "Newmark beta"),
+        (0.3, 0.7, "Newmark beta"), // beta < (0.7 + 0.5)^2 / 4 = 0.36
+        (1.5, 0.5, "Newmark beta"),
     ] {
         let mut cfg = config(30.0, 0.0, 0.0);
         cfg.newmark.beta = beta;

@@ -2,8 +2,9 @@
 //! message; the C layer turns them into `fmi2Error` (or `fmi2Fatal`) and logs the message.
 use super::state_machine::FmiState;
 use super::variables::VarType;
-use vbi_physics::PhysicsError;
 use std::fmt;
+use vbi_physics::error::number;
+use vbi_physics::PhysicsError;
 
 /// Everything that can go wrong in an FMI call.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,7 +97,23 @@ pub enum ModelError {
 }
 
 impl From<PhysicsError> for ModelError {
+    /// A parameter error of the physics names its parameter by a typed id: it becomes a
+    /// [`ModelError::Parameter`] naming the FMU variable (when the FMU exposes it).
     fn from(e: PhysicsError) -> Self {
+        if let PhysicsError::ParamOutOfRange {
+            param,
+            value,
+            allowed,
+        } = &e
+        {
+            if let Some(name) = super::params::variable_of(*param) {
+                return ModelError::Parameter {
+                    name,
+                    value: number(*value),
+                    allowed: allowed.to_string(),
+                };
+            }
+        }
         ModelError::Physics(e)
     }
 }

@@ -1,10 +1,12 @@
 //! The mapping from output variables to the physics outputs.
 //!
-//! Output k of the table reads the one vehicle of the simulation, the deck at `sensor[k].x`
+//! Output k of the table reads the one (two-axle) vehicle of the simulation by its DOF
+//! indices and wheel numbers (no lookup per read), the deck at `sensor[k].x`
 //! or the base of pier k (k = 1 is the pier at x = 0). Pier outputs of a pier that does not
 //! exist (k > nSpans + 1) read 0.
 use super::values::Values;
 use super::variables::Vr;
+use vbi_physics::vehicle::two_axle;
 use vbi_physics::{Kin, Simulation};
 
 /// The effective averaged acceleration for the current input: `a0`, or 0 while the vehicle
@@ -32,14 +34,14 @@ pub fn output_kin(vr: Vr, sim: &Simulation, values: &Values) -> Option<Kin> {
     let veh = || sim.vehicle(0);
     let deck = |k| sim.deck(sensor_x(values, k));
     Some(match vr {
-        Vr::VehicleX => veh().motion,
-        Vr::VehicleV3 => veh().v3,
-        Vr::VehiclePhi => veh().phi,
-        Vr::VehicleV1 => veh().v1,
-        Vr::VehicleV2 => veh().v2,
-        Vr::VehicleU3 => veh().u3,
-        Vr::VehicleU1 => veh().u1,
-        Vr::VehicleU2 => veh().u2,
+        Vr::VehicleX => veh().motion(),
+        Vr::VehicleV3 => veh().dof(two_axle::V3),
+        Vr::VehiclePhi => veh().dof(two_axle::PHI),
+        Vr::VehicleV1 => veh().dof(two_axle::V1),
+        Vr::VehicleV2 => veh().dof(two_axle::V2),
+        Vr::VehicleU3 => veh().dof(two_axle::U3),
+        Vr::VehicleU1 => veh().dof(two_axle::U1),
+        Vr::VehicleU2 => veh().dof(two_axle::U2),
         Vr::Sensor1W => deck(0).w,
         Vr::Sensor2W => deck(1).w,
         Vr::Sensor3W => deck(2).w,
@@ -62,13 +64,13 @@ pub fn output_value(vr: Vr, sim: &Simulation, values: &Values, a0: f64) -> Optio
     let shear = |k| pier(sim, k).map_or(0.0, |p| p.shear);
     let moment = |k| pier(sim, k).map_or(0.0, |p| p.moment);
     Some(match vr {
-        Vr::VehicleV => veh().motion.v,
-        Vr::VehicleA => effective_acceleration(veh().motion.v, a0),
-        Vr::VehicleA3 => veh().v3.a,
-        Vr::ContactR1 => veh().r1,
-        Vr::ContactR2 => veh().r2,
-        Vr::ContactR1x => veh().r1x,
-        Vr::ContactR2x => veh().r2x,
+        Vr::VehicleV => veh().motion().v,
+        Vr::VehicleA => effective_acceleration(veh().motion().v, a0),
+        Vr::VehicleA3 => veh().dof(two_axle::V3).a,
+        Vr::ContactR1 => veh().wheel_force(0).0,
+        Vr::ContactR2 => veh().wheel_force(1).0,
+        Vr::ContactR1x => veh().wheel_force(0).1,
+        Vr::ContactR2x => veh().wheel_force(1).1,
         Vr::Sensor1A => deck(0).w.a,
         Vr::Sensor2A => deck(1).w.a,
         Vr::Sensor3A => deck(2).w.a,

@@ -2,9 +2,10 @@
 //! (`fmi2ExitInitializationMode`, or the first read of an output in initialization mode).
 //! Every error names the variable, its value and the allowed range.
 //!
-//! The physics' own [`SimulationConfig::validate`] checks the physical parameters (it names
-//! them as the FMU variables); this module checks what the FMU adds: integer ranges, the
-//! sensor positions, the road profile parameters.
+//! The physics' own [`SimulationConfig::validate`] and [`Iso8608::validate`] check the physical
+//! parameters, naming them by typed ids ([`Param`]); [`variable_of`] maps each id to its
+//! variable. This module checks what the FMU adds: integer ranges, the sensor positions, the
+//! road profile's exclusivity, seed and sample count.
 //!
 //! Random road (`road.Gd > 0`): an ISO 8608 profile of waviness 2 between `road.nMin` and
 //! `road.nMax`, sampled every `dx = 1 / (8 nMax)` from `min(0, x0) - D - 10 m` to
@@ -12,16 +13,15 @@
 use super::error::ModelError;
 use super::uri::resolve_resource;
 use super::values::Values;
+use super::variables::by_name;
 use super::variables::Vr;
+use std::path::Path;
+use vbi_physics::error::{RoadField, SectionField};
 use vbi_physics::Iso8608;
 use vbi_physics::{
-    BridgeConfig, NewmarkParams, RoadProfile, Section, SimulationConfig, SolvePath,
-    TwoAxleVehicleConfig,
+    BridgeConfig, NewmarkParams, Param, PhysicsError, RoadProfile, Section, SimulationConfig,
+    SolvePath, TwoAxleParams, VehicleConfig, VehicleKind,
 };
-use std::path::Path;
-
-/// Largest number of road profile samples generated for a random profile.
-pub const MAX_PROFILE_SAMPLES: f64 = 1e7;
 
 fn param_err(vr: Vr, value: impl ToString, allowed: &str) -> ModelError {
     ModelError::Parameter {
@@ -49,8 +49,48 @@ fn section(values: &Values, e: Vr, a: Vr, i: Vr, m: Vr) -> Section {
     }
 }
 
-fn vehicle(v: &Values) -> TwoAxleVehicleConfig {
-    TwoAxleVehicleConfig {
+/// The variable name of a physics parameter id; `None` for parameters the FMU does not
+/// expose (they are derived from others, or belong to vehicles beyond the first).
+pub fn variable_of(param: Param) -> Option<&'static str> {
+    let section = |e, a, i, m, field| match field {
+        SectionField::YoungsModulus => e,
+        SectionField::Area => a,
+        SectionField::Inertia => i,
+        SectionField::MassPerLength => m,
+    };
+    let vr = match param {
+        Param::SpanCount => Vr::BridgeNSpans,
+        Param::SpanLength => Vr::BridgeSpanLength,
+        Param::PierHeight => Vr::BridgePierHeight,
+        Param::ElementsPerSpan => Vr::BridgeElementsPerSpan,
+        Param::ElementsPerPier => Vr::BridgeElementsPerPier,
+        Param::Deck(f) => section(
+            Vr::BridgeE,
+            Vr::BridgeA,
+            Vr::BridgeI,
+            Vr::BridgeMassPerLength,
+            f,
+        ),
+        Param::Pier(f) => section(Vr::PierE, Vr::PierA, Vr::PierI, Vr::PierMassPerLength, f),
+        Param::DampingRatio => Vr::BridgeDampingRatio,
+        // The FMU's one vehicle: the kind's parameter names are the variables' after `vehicle.`.
+        Param::Vehicle { index: 0, field } => {
+            return by_name(&format!("vehicle.{field}")).map(|v| v.name)
+        }
+        Param::Gravity => Vr::G,
+        Param::TimeStep => Vr::SolverDt,
+        Param::NewmarkBeta => Vr::SolverBeta,
+        Param::NewmarkGamma => Vr::SolverGamma,
+        Param::Road(RoadField::GdN0) => Vr::RoadGd,
+        Param::Road(RoadField::NMin) => Vr::RoadNMin,
+        Param::Road(RoadField::NMax) => Vr::RoadNMax,
+        _ => return None,
+    };
+    Some(vr.name())
+}
+
+fn vehicle(v: &Values) -> VehicleConfig {
+    let params = TwoAxleParams {
         m1: v.real(Vr::VehicleM1),
         m2: v.real(Vr::VehicleM2),
         m3: v.real(Vr::VehicleM3),
@@ -70,6 +110,9 @@ fn vehicle(v: &Values) -> TwoAxleVehicleConfig {
         contact_k2: v.real(Vr::VehicleContactK2),
         contact_kx1: v.real(Vr::VehicleContactK1x),
         contact_kx2: v.real(Vr::VehicleContactK2x),
+    };
+    VehicleConfig {
+        kind: VehicleKind::TwoAxle(params),
         x0: v.real(Vr::VehicleX0),
         v0: v.real(Vr::VehicleV0),
     }
@@ -143,48 +186,38 @@ fn road(
     if gd == 0.0 {
         return Ok(RoadProfile::Flat);
     }
-    let (n_min, n_max) = (values.real(Vr::RoadNMin), values.real(Vr::RoadNMax));
-    // nMin >= 1e-3 (wavelengths up to 1 km): below it the PSD Gd (n / n0)^-w overflows (a
-    // road of NaN; found by fuzz/fuzz_targets/parameters.rs, tests/regression_fuzz.rs).
-    if !(n_min.is_finite() && (1e-3..=100.0).contains(&n_min)) {
-        return Err(param_err(
-            Vr::RoadNMin,
-            n_min,
-            ">= 0.001 and <= 100 cycle/m",
-        ));
-    }
-    if !(n_max.is_finite() && n_max > n_min && n_max <= 100.0) {
-        return Err(param_err(
-            Vr::RoadNMax,
-            n_max,
-            "> road.nMin and <= 100 cycle/m",
-        ));
-    }
     let seed = values.integer(Vr::RoadSeed);
-    if seed < 0 {
-        return Err(param_err(Vr::RoadSeed, seed, ">= 0"));
-    }
     let veh = &cfg.vehicles[0];
-    let x_start = veh.x0.min(0.0) - veh.wheel_base() - 10.0;
+    let x_start = veh.x0.min(0.0) - veh.length() - 10.0;
     let x_end = cfg.bridge.deck_length().max(veh.x0) + 200.0;
-    let dx = 1.0 / (8.0 * n_max);
-    if (x_end - x_start) / dx > MAX_PROFILE_SAMPLES {
-        return Err(param_err(
+    let n_max = values.real(Vr::RoadNMax);
+    let iso = Iso8608 {
+        gd_n0: gd,
+        waviness: 2.0,
+        n_min: values.real(Vr::RoadNMin),
+        n_max,
+        seed: seed.max(0) as u64,
+        x_start,
+        x_end,
+        dx: 1.0 / (8.0 * n_max),
+    };
+    // nMin, nMax: the physics' range check. Its table-size limit is on dx, which the FMU
+    // derives from nMax: that error names nMax.
+    iso.validate().map_err(|e| match e {
+        PhysicsError::ParamOutOfRange {
+            param: Param::Road(RoadField::Dx),
+            ..
+        } => param_err(
             Vr::RoadNMax,
             n_max,
             "small enough for at most 1e7 profile samples over the run (dx = 1/(8 nMax))",
-        ));
+        ),
+        e => e.into(),
+    })?;
+    if seed < 0 {
+        return Err(param_err(Vr::RoadSeed, seed, ">= 0"));
     }
-    Ok(RoadProfile::iso8608(&Iso8608 {
-        gd_n0: gd,
-        waviness: 2.0,
-        n_min,
-        n_max,
-        seed: seed as u64,
-        x_start,
-        x_end,
-        dx,
-    })?)
+    Ok(RoadProfile::iso8608(&iso)?)
 }
 
 /// Builds and validates the simulation configuration from the parameter values.

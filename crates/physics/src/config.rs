@@ -1,13 +1,15 @@
 //! Simulation configuration: the bridge, the vehicles, the integrator. Defaults are the
 //! paper's example 2 (the contract's defaults). [`SimulationConfig::validate`] checks every
-//! number against its allowed range, naming it as the FMU variable.
-use super::error::PhysicsError;
+//! number against its allowed range, naming it by its typed id [`Param`].
+use super::error::check::{count, out_of_range, positive, positive_max};
+use super::error::{Param, PhysicsError, SectionField};
 use super::newmark::NewmarkParams;
 use super::roughness::RoadProfile;
+use super::vehicle::VehicleConfig;
 
 /// Largest bridge, in finite elements (deck and piers together).
 pub const MAX_BRIDGE_ELEMENTS: usize = 250_000;
-/// Smallest `solver.dt` (s): below it the Newmark matrix `M / (beta dt^2)` swamps the
+/// Smallest time step dt (s): below it the Newmark matrix `M / (beta dt^2)` swamps the
 /// stiffness in double precision (and a 1 ms step would need 1e5 substeps).
 pub const MIN_DT: f64 = 1e-8;
 
@@ -86,92 +88,6 @@ impl BridgeConfig {
     }
 }
 
-/// The two-axle, 7-DOF vehicle of the paper's Fig. 1 (wheel 1 = front axle).
-#[derive(Debug, Clone, PartialEq)]
-pub struct TwoAxleVehicleConfig {
-    /// Front wheel mass m1 (kg).
-    pub m1: f64,
-    /// Rear wheel mass m2 (kg).
-    pub m2: f64,
-    /// Body mass m3 (kg).
-    pub m3: f64,
-    /// Body pitch moment of inertia I (kg m²).
-    pub inertia: f64,
-    /// Distance from the body centre forward to the front axle (m).
-    pub d1: f64,
-    /// Distance from the body centre back to the rear axle (m).
-    pub d2: f64,
-    /// Height of the suspension attachment points below the body centre (m).
-    pub hc: f64,
-    /// Vertical suspension stiffness, front and rear (N/m).
-    pub k1: f64,
-    /// See `k1`.
-    pub k2: f64,
-    /// Longitudinal suspension stiffness, front and rear (N/m).
-    pub kx1: f64,
-    /// See `kx1`.
-    pub kx2: f64,
-    /// Vertical suspension damping, front and rear (N s/m).
-    pub c1: f64,
-    /// See `c1`.
-    pub c2: f64,
-    /// Longitudinal suspension damping, front and rear (N s/m).
-    pub cx1: f64,
-    /// See `cx1`.
-    pub cx2: f64,
-    /// Vertical contact (penalty) stiffness of the front wheel K1 (N/m).
-    pub contact_k1: f64,
-    /// Vertical contact stiffness of the rear wheel K2 (N/m).
-    pub contact_k2: f64,
-    /// Longitudinal contact stiffness of the front wheel K1x (N/m).
-    pub contact_kx1: f64,
-    /// Longitudinal contact stiffness of the rear wheel K2x (N/m).
-    pub contact_kx2: f64,
-    /// Initial front-axle position x0 (m); 0 = front wheel just entering the deck.
-    pub x0: f64,
-    /// Initial speed v0 (m/s, ≥ 0).
-    pub v0: f64,
-}
-
-impl TwoAxleVehicleConfig {
-    /// The paper's vehicle (section 5) at v0 = 30 m/s entering the deck.
-    pub fn paper() -> Self {
-        TwoAxleVehicleConfig {
-            m1: 1e3,
-            m2: 1e3,
-            m3: 18e3,
-            inertia: 1e5,
-            d1: 7.0,
-            d2: 7.0,
-            hc: 2.0,
-            k1: 8e6,
-            k2: 8e6,
-            kx1: 8e6,
-            kx2: 8e6,
-            c1: 2e4,
-            c2: 2e4,
-            cx1: 2e4,
-            cx2: 2e4,
-            contact_k1: 3.85e10,
-            contact_k2: 3.85e10,
-            contact_kx1: 3.85e10,
-            contact_kx2: 3.85e10,
-            x0: 0.0,
-            v0: 30.0,
-        }
-    }
-
-    /// Wheel base D = D1 + D2 (m).
-    pub fn wheel_base(&self) -> f64 {
-        self.d1 + self.d2
-    }
-
-    /// Total mass m1 + m2 + m3 (kg).
-    pub fn total_mass(&self) -> f64 {
-        self.m1 + self.m2 + self.m3
-    }
-}
-
 /// Which linear solver the time stepper uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolvePath {
@@ -189,8 +105,9 @@ pub enum SolvePath {
 pub struct SimulationConfig {
     /// The bridge.
     pub bridge: BridgeConfig,
-    /// The vehicles, each with its own x0, v0 (and its own a0 input when stepping).
-    pub vehicles: Vec<TwoAxleVehicleConfig>,
+    /// The vehicles, each of its kind, with its own x0, v0 (and its own a0 input when
+    /// stepping). `vehicles[0].two_axle_mut()` edits the default vehicle's parameters.
+    pub vehicles: Vec<VehicleConfig>,
     /// Newmark constants.
     pub newmark: NewmarkParams,
     /// Time step (s): substeps are at most this long.
@@ -216,7 +133,7 @@ impl SimulationConfig {
     pub fn paper_example2() -> Self {
         SimulationConfig {
             bridge: BridgeConfig::paper_example2(),
-            vehicles: vec![TwoAxleVehicleConfig::paper()],
+            vehicles: vec![VehicleConfig::paper()],
             newmark: NewmarkParams::AVERAGE_ACCELERATION,
             dt: 1e-3,
             g: 9.81,
@@ -226,13 +143,12 @@ impl SimulationConfig {
         }
     }
 
-    /// Checks every parameter against its allowed range. Vehicle parameters are named
-    /// `vehicle.<name>` for the first vehicle and `vehicle[k].<name>` (k from 1) for others.
+    /// Checks every parameter against its allowed range.
     pub fn validate(&self) -> Result<(), PhysicsError> {
         let b = &self.bridge;
-        count("bridge.nSpans", b.n_spans)?;
-        count("bridge.elementsPerSpan", b.elements_per_span)?;
-        count("bridge.elementsPerPier", b.elements_per_pier)?;
+        count(Param::SpanCount, b.n_spans)?;
+        count(Param::ElementsPerSpan, b.elements_per_span)?;
+        count(Param::ElementsPerPier, b.elements_per_pier)?;
         // An element costs about 3.6 kB (25 MB measured for 300 spans, 6,903 elements): the cap
         // keeps an instance under about 1 GB instead of letting a mistyped count exhaust memory
         // (an allocation failure aborts the importer's process; it cannot be reported).
@@ -242,110 +158,50 @@ impl SimulationConfig {
             .saturating_add((b.n_spans + 1).saturating_mul(b.elements_per_pier));
         if elements > MAX_BRIDGE_ELEMENTS {
             return Err(out_of_range(
-                "bridge.nSpans",
+                Param::SpanCount,
                 b.n_spans as f64,
                 "small enough for at most 250000 elements: nSpans * elementsPerSpan + (nSpans + 1) * elementsPerPier",
             ));
         }
-        positive("bridge.spanLength", b.span_length)?;
-        positive("bridge.pierHeight", b.pier_height)?;
-        section("bridge", &b.deck)?;
-        section("pier", &b.pier)?;
+        positive(Param::SpanLength, b.span_length)?;
+        positive(Param::PierHeight, b.pier_height)?;
+        section(Param::Deck, &b.deck)?;
+        section(Param::Pier, &b.pier)?;
         if !(b.damping_ratio.is_finite() && (0.0..1.0).contains(&b.damping_ratio)) {
             return Err(out_of_range(
-                "bridge.dampingRatio",
+                Param::DampingRatio,
                 b.damping_ratio,
                 ">= 0 and < 1",
             ));
         }
         if self.vehicles.is_empty() {
-            return Err(out_of_range("vehicles", 0.0, "at least one vehicle"));
+            return Err(out_of_range(
+                Param::VehicleCount,
+                0.0,
+                "at least one vehicle",
+            ));
         }
-        for (k, v) in self.vehicles.iter().enumerate() {
-            let p = if k == 0 {
-                "vehicle".to_string()
+        for (index, v) in self.vehicles.iter().enumerate() {
+            v.validate(index)?;
+        }
+        positive_max(Param::Gravity, self.g, 1e3).or_else(|e| {
+            if self.g == 0.0 {
+                Ok(())
             } else {
-                format!("vehicle[{}]", k + 1)
-            };
-            for (name, value) in [
-                ("m1", v.m1),
-                ("m2", v.m2),
-                ("m3", v.m3),
-                ("I", v.inertia),
-                ("D1", v.d1),
-                ("D2", v.d2),
-                ("k1", v.k1),
-                ("k2", v.k2),
-                ("kx1", v.kx1),
-                ("kx2", v.kx2),
-                ("K1", v.contact_k1),
-                ("K2", v.contact_k2),
-                ("K1x", v.contact_kx1),
-                ("K2x", v.contact_kx2),
-            ] {
-                positive_max(&format!("{p}.{name}"), value, 1e15)?;
+                Err(e)
             }
-            for (name, value) in [("c1", v.c1), ("c2", v.c2), ("cx1", v.cx1), ("cx2", v.cx2)] {
-                non_negative(&format!("{p}.{name}"), value)?;
-            }
-            non_negative(&format!("{p}.Hc"), v.hc)?;
-            non_negative(&format!("{p}.v0"), v.v0)?;
-            if !(v.x0.is_finite() && v.x0.abs() < 1e9) {
-                return Err(out_of_range(&format!("{p}.x0"), v.x0, "finite, |x0| < 1e9"));
-            }
-        }
-        positive_max("g", self.g, 1e3).or_else(|e| if self.g == 0.0 { Ok(()) } else { Err(e) })?;
+        })?;
         if !(self.dt.is_finite() && (MIN_DT..=1.0).contains(&self.dt)) {
-            return Err(out_of_range("solver.dt", self.dt, ">= 1e-8 and <= 1 s"));
+            return Err(out_of_range(Param::TimeStep, self.dt, ">= 1e-8 and <= 1 s"));
         }
         self.newmark.validate()?;
         Ok(())
     }
 }
 
-fn out_of_range(name: &str, value: f64, allowed: &'static str) -> PhysicsError {
-    PhysicsError::ParamOutOfRange {
-        name: name.to_string(),
-        value,
-        allowed,
-    }
-}
-
-fn count(name: &str, n: usize) -> Result<(), PhysicsError> {
-    if (1..=100_000).contains(&n) {
-        Ok(())
-    } else {
-        Err(out_of_range(name, n as f64, ">= 1 and <= 100000"))
-    }
-}
-
-fn positive(name: &str, value: f64) -> Result<(), PhysicsError> {
-    positive_max(name, value, 1e9)
-}
-
-fn positive_max(name: &str, value: f64, max: f64) -> Result<(), PhysicsError> {
-    if value.is_finite() && value > 0.0 && value <= max {
-        Ok(())
-    } else if max >= 1e15 {
-        Err(out_of_range(name, value, "> 0 and <= 1e15"))
-    } else if max >= 1e9 {
-        Err(out_of_range(name, value, "> 0 and <= 1e9"))
-    } else {
-        Err(out_of_range(name, value, "> 0 and <= 1e3"))
-    }
-}
-
-fn non_negative(name: &str, value: f64) -> Result<(), PhysicsError> {
-    if value.is_finite() && (0.0..=1e15).contains(&value) {
-        Ok(())
-    } else {
-        Err(out_of_range(name, value, ">= 0 and <= 1e15"))
-    }
-}
-
-fn section(prefix: &str, s: &Section) -> Result<(), PhysicsError> {
-    positive_max(&format!("{prefix}.E"), s.e, 1e15)?;
-    positive_max(&format!("{prefix}.A"), s.area, 1e15)?;
-    positive_max(&format!("{prefix}.I"), s.inertia, 1e15)?;
-    positive_max(&format!("{prefix}.massPerLength"), s.mass_per_length, 1e15)
+fn section(param: fn(SectionField) -> Param, s: &Section) -> Result<(), PhysicsError> {
+    positive_max(param(SectionField::YoungsModulus), s.e, 1e15)?;
+    positive_max(param(SectionField::Area), s.area, 1e15)?;
+    positive_max(param(SectionField::Inertia), s.inertia, 1e15)?;
+    positive_max(param(SectionField::MassPerLength), s.mass_per_length, 1e15)
 }

@@ -1,14 +1,119 @@
-//! Errors of the physics core. They carry their numbers; the FMI layer turns them into a
-//! logged message and an `fmi2Status`.
+//! Errors of the physics core. They carry their numbers and name parameters by a typed id
+//! ([`Param`]) in physical terms; the FMU layer maps each id to its variable name.
 use std::fmt;
+
+/// A field of a frame member's [`Section`](crate::config::Section).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectionField {
+    /// Young's modulus E.
+    YoungsModulus,
+    /// Cross-section area A.
+    Area,
+    /// Second moment of area I.
+    Inertia,
+    /// Mass per unit length.
+    MassPerLength,
+}
+
+/// A field of an ISO 8608 road profile ([`Iso8608`](crate::roughness::Iso8608)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RoadField {
+    /// Gd(n0), the PSD at n0 = 0.1 cycle/m.
+    GdN0,
+    /// The waviness w.
+    Waviness,
+    /// The lowest spatial frequency nMin.
+    NMin,
+    /// The highest spatial frequency nMax.
+    NMax,
+    /// The first abscissa of the table.
+    XStart,
+    /// The last abscissa of the table.
+    XEnd,
+    /// The sampling step of the table.
+    Dx,
+}
+
+/// The typed id of a parameter, in physical terms (no FMU variable names).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// Number of spans.
+    SpanCount,
+    /// Span length.
+    SpanLength,
+    /// Pier height.
+    PierHeight,
+    /// Deck elements per span.
+    ElementsPerSpan,
+    /// Elements per pier.
+    ElementsPerPier,
+    /// A field of the deck section.
+    Deck(SectionField),
+    /// A field of the pier section.
+    Pier(SectionField),
+    /// Rayleigh damping ratio of the bridge.
+    DampingRatio,
+    /// The number of vehicles.
+    VehicleCount,
+    /// A parameter of vehicle `index` (0 = first): `field` is the kind's own parameter name
+    /// (e.g. `m1` of the two-axle kind, `kv` of the sprung mass), or `x0`, `v0`.
+    Vehicle {
+        /// The vehicle's index in [`SimulationConfig::vehicles`](crate::SimulationConfig).
+        index: usize,
+        /// The kind's name of the parameter.
+        field: &'static str,
+    },
+    /// Gravity g.
+    Gravity,
+    /// The time step dt.
+    TimeStep,
+    /// Newmark's β.
+    NewmarkBeta,
+    /// Newmark's γ.
+    NewmarkGamma,
+    /// A field of the ISO 8608 road profile.
+    Road(RoadField),
+    /// A parameter of a scheme outside this crate (e.g. the validation crate's iteration
+    /// tolerance), by that scheme's own name.
+    Named(&'static str),
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let section = |s: &SectionField| match s {
+            SectionField::YoungsModulus => "Young's modulus",
+            SectionField::Area => "area",
+            SectionField::Inertia => "second moment of area",
+            SectionField::MassPerLength => "mass per length",
+        };
+        match self {
+            Self::SpanCount => write!(f, "span count"),
+            Self::SpanLength => write!(f, "span length"),
+            Self::PierHeight => write!(f, "pier height"),
+            Self::ElementsPerSpan => write!(f, "elements per span"),
+            Self::ElementsPerPier => write!(f, "elements per pier"),
+            Self::Deck(s) => write!(f, "deck {}", section(s)),
+            Self::Pier(s) => write!(f, "pier {}", section(s)),
+            Self::DampingRatio => write!(f, "bridge damping ratio"),
+            Self::VehicleCount => write!(f, "vehicle count"),
+            Self::Vehicle { index, field } => write!(f, "vehicle {} {field}", index + 1),
+            Self::Gravity => write!(f, "gravity"),
+            Self::TimeStep => write!(f, "time step"),
+            Self::NewmarkBeta => write!(f, "Newmark beta"),
+            Self::NewmarkGamma => write!(f, "Newmark gamma"),
+            Self::Road(r) => write!(f, "road profile {r:?}"),
+            Self::Named(name) => write!(f, "{name}"),
+        }
+    }
+}
 
 /// Everything that can go wrong when building or stepping a simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PhysicsError {
     /// A parameter lies outside its allowed range.
     ParamOutOfRange {
-        /// Parameter name, as the FMU variable (e.g. `vehicle.m1`).
-        name: String,
+        /// Which parameter.
+        param: Param,
         /// The offending value.
         value: f64,
         /// The allowed range, in words (e.g. `> 0`).
@@ -71,13 +176,13 @@ impl fmt::Display for PhysicsError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::ParamOutOfRange {
-                name,
+                param,
                 value,
                 allowed,
             } => {
                 write!(
                     f,
-                    "parameter {name} = {} is out of range (allowed: {allowed})",
+                    "parameter {param} = {} is out of range (allowed: {allowed})",
                     number(*value)
                 )
             }
@@ -113,3 +218,53 @@ impl fmt::Display for PhysicsError {
 }
 
 impl std::error::Error for PhysicsError {}
+
+/// Range checks shared by the configuration and the vehicle kinds.
+pub(crate) mod check {
+    use super::{Param, PhysicsError};
+
+    /// The error for `param = value` outside `allowed`.
+    pub fn out_of_range(param: Param, value: f64, allowed: &'static str) -> PhysicsError {
+        PhysicsError::ParamOutOfRange {
+            param,
+            value,
+            allowed,
+        }
+    }
+
+    /// A count in 1 ..= 100000.
+    pub fn count(param: Param, n: usize) -> Result<(), PhysicsError> {
+        if (1..=100_000).contains(&n) {
+            Ok(())
+        } else {
+            Err(out_of_range(param, n as f64, ">= 1 and <= 100000"))
+        }
+    }
+
+    /// A length or similar in (0, 1e9].
+    pub fn positive(param: Param, value: f64) -> Result<(), PhysicsError> {
+        positive_max(param, value, 1e9)
+    }
+
+    /// A value in (0, max] for max one of 1e3, 1e9, 1e15.
+    pub fn positive_max(param: Param, value: f64, max: f64) -> Result<(), PhysicsError> {
+        if value.is_finite() && value > 0.0 && value <= max {
+            Ok(())
+        } else if max >= 1e15 {
+            Err(out_of_range(param, value, "> 0 and <= 1e15"))
+        } else if max >= 1e9 {
+            Err(out_of_range(param, value, "> 0 and <= 1e9"))
+        } else {
+            Err(out_of_range(param, value, "> 0 and <= 1e3"))
+        }
+    }
+
+    /// A value in [0, 1e15].
+    pub fn non_negative(param: Param, value: f64) -> Result<(), PhysicsError> {
+        if value.is_finite() && (0.0..=1e15).contains(&value) {
+            Ok(())
+        } else {
+            Err(out_of_range(param, value, ">= 0 and <= 1e15"))
+        }
+    }
+}

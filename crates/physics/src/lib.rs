@@ -39,10 +39,11 @@ pub mod sparse;
 pub mod state;
 pub mod vehicle;
 
-pub use config::{BridgeConfig, Section, SimulationConfig, SolvePath, TwoAxleVehicleConfig};
+pub use config::{BridgeConfig, Section, SimulationConfig, SolvePath};
 pub use coupled::{AccelerationInput, Counters, Simulation};
-pub use error::PhysicsError;
+pub use error::{Param, PhysicsError};
 pub use newmark::NewmarkParams;
-pub use outputs::{DeckResponse, Kin, PierBaseForces, VehicleResponse};
+pub use outputs::{DeckResponse, Kin, PierBaseForces};
 pub use roughness::{Iso8608, RoadProfile};
 pub use state::State;
+pub use vehicle::{TwoAxleParams, TwoAxleResponse, VehicleConfig, VehicleKind, VehicleView};

@@ -10,7 +10,7 @@
 //! Solving for a₁ and v₁ in terms of d₁ gives the effective system
 //! `(K + c_m·M + c_c·C)·d₁ = F₁ + M·(c_m·d + c_mv·v + c_ma·a) + C·(c_c·d + c_cv·v + c_ca·a)`,
 //! with the coefficients named in [`NewmarkCoefficients`].
-use super::error::PhysicsError;
+use super::error::{Param, PhysicsError};
 
 /// Newmark's parameters β and γ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,7 +35,7 @@ impl NewmarkParams {
         let NewmarkParams { beta, gamma } = *self;
         if !(gamma.is_finite() && (0.5..=1.0).contains(&gamma)) {
             return Err(PhysicsError::ParamOutOfRange {
-                name: "solver.gamma".into(),
+                param: Param::NewmarkGamma,
                 value: gamma,
                 allowed: ">= 0.5 and <= 1 (unconditional stability)",
             });
@@ -43,7 +43,7 @@ impl NewmarkParams {
         let beta_min = 0.25 * (gamma + 0.5) * (gamma + 0.5);
         if !(beta.is_finite() && beta >= beta_min * (1.0 - 1e-12) && beta <= 1.0) {
             return Err(PhysicsError::ParamOutOfRange {
-                name: "solver.beta".into(),
+                param: Param::NewmarkBeta,
                 value: beta,
                 allowed: ">= (gamma + 1/2)^2 / 4 and <= 1 (unconditional stability)",
             });

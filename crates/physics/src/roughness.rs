@@ -15,7 +15,7 @@
 //! `Gd(n0)·n0²·(1/n_min − 1/n_max)`). [`iso8608_class_gd`] gives Gd(n0) of the classes A–H.
 use std::f64::consts::PI;
 
-use super::error::PhysicsError;
+use super::error::{Param, PhysicsError, RoadField};
 
 /// A road profile r(x).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -155,65 +155,65 @@ pub fn iso8608_class_gd(class: char) -> Option<f64> {
 }
 
 impl Iso8608 {
-    /// Checks the parameters, naming them `roughness.<field>`.
+    /// Checks the parameters (errors name them by [`RoadField`]).
     pub fn validate(&self) -> Result<(), PhysicsError> {
-        let check = |name: &str, value: f64, ok: bool, allowed: &'static str| {
+        let check = |field: RoadField, value: f64, ok: bool, allowed: &'static str| {
             if value.is_finite() && ok {
                 Ok(())
             } else {
                 Err(PhysicsError::ParamOutOfRange {
-                    name: format!("roughness.{name}"),
+                    param: Param::Road(field),
                     value,
                     allowed,
                 })
             }
         };
         check(
-            "gdN0",
+            RoadField::GdN0,
             self.gd_n0,
             self.gd_n0 >= 0.0 && self.gd_n0 <= 1.0,
             ">= 0 and <= 1 m^3",
         )?;
         check(
-            "waviness",
+            RoadField::Waviness,
             self.waviness,
             (0.5..=4.0).contains(&self.waviness),
             ">= 0.5 and <= 4",
         )?;
         check(
-            "nMin",
+            RoadField::NMin,
             self.n_min,
             (1e-3..=100.0).contains(&self.n_min),
             ">= 0.001 and <= 100 cycle/m",
         )?;
         check(
-            "nMax",
+            RoadField::NMax,
             self.n_max,
             self.n_max > self.n_min && self.n_max <= 100.0,
             "> nMin and <= 100 cycle/m",
         )?;
         check(
-            "xStart",
+            RoadField::XStart,
             self.x_start,
             self.x_start.abs() < 1e9,
             "finite, |xStart| < 1e9",
         )?;
         check(
-            "xEnd",
+            RoadField::XEnd,
             self.x_end,
             self.x_end > self.x_start && self.x_end < 1e9,
             "> xStart and < 1e9",
         )?;
         let max_dx = 0.25 / self.n_max;
         check(
-            "dx",
+            RoadField::Dx,
             self.dx,
             self.dx > 0.0 && self.dx <= max_dx,
             "> 0 and <= 1/(4 nMax)",
         )?;
         let points = (self.x_end - self.x_start) / self.dx;
         check(
-            "dx",
+            RoadField::Dx,
             self.dx,
             points <= 1e7,
             "at most 1e7 table points over [xStart, xEnd]",

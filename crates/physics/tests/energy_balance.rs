@@ -84,11 +84,11 @@ fn energy_and_power(sim: &Simulation) -> (f64, f64) {
 /// Largest |E(t) − E(0) − W(t)| over the run, relative to the largest E.
 fn balance_error(dt: f64) -> f64 {
     let mut config = SimulationConfig::paper_example2();
-    let v = &mut config.vehicles[0];
+    let v = config.vehicles[0].two_axle_mut();
     // Undamped, with contact springs soft enough (1e8 N/m, 50 Hz wheel hop) for dt to resolve.
     (v.c1, v.c2, v.cx1, v.cx2) = (0.0, 0.0, 0.0, 0.0);
     (v.contact_k1, v.contact_k2, v.contact_kx1, v.contact_kx2) = (1e8, 1e8, 1e8, 1e8);
-    v.x0 = 14.0; // both axles on the span from t = 0 (the rear one at the left support)
+    config.vehicles[0].x0 = 14.0; // both axles on the span from t = 0 (the rear one at the left support)
     config.dt = dt;
     let mesh = Mesh::beam(40.0, 20, Section::PAPER, BeamSupports::SimplySupported);
     let mut sim = Simulation::with_mesh(config, mesh).unwrap();

@@ -13,7 +13,8 @@
 //! the deck deflects (spring force changes k·w ≈ 1 N/m · 0.04 m = 0.04 N against 98 kN).
 use vbi_physics::mesh::{BeamSupports, Mesh};
 use vbi_physics::{
-    AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleVehicleConfig,
+    AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleParams, VehicleConfig,
+    VehicleKind,
 };
 
 const LENGTH: f64 = 40.0;
@@ -91,8 +92,8 @@ fn static_midspan(loads: &[(f64, f64)], c: f64, t: f64, modes: usize) -> f64 {
     w
 }
 
-fn force_vehicle(speed: f64) -> TwoAxleVehicleConfig {
-    TwoAxleVehicleConfig {
+fn force_vehicle() -> TwoAxleParams {
+    TwoAxleParams {
         m1: 1.0,
         m2: 1.0,
         m3: 2e4,
@@ -105,17 +106,20 @@ fn force_vehicle(speed: f64) -> TwoAxleVehicleConfig {
         c2: 0.0,
         cx1: 0.0,
         cx2: 0.0,
-        v0: speed,
-        ..TwoAxleVehicleConfig::paper()
+        ..TwoAxleParams::paper()
     }
 }
 
 /// (FE peak, series peak, static peak) of the midspan deflection.
 fn peaks(alpha: f64, elements: usize, dt: f64) -> (f64, f64, f64) {
     let speed = alpha * omega(1.0) * LENGTH / std::f64::consts::PI;
-    let vehicle = force_vehicle(speed);
+    let vehicle = force_vehicle();
     let mut config = SimulationConfig::paper_example2();
-    config.vehicles = vec![vehicle.clone()];
+    config.vehicles = vec![VehicleConfig {
+        kind: VehicleKind::TwoAxle(vehicle.clone()),
+        x0: 0.0,
+        v0: speed,
+    }];
     config.dt = dt;
     let mesh = Mesh::beam(LENGTH, elements, SECTION, BeamSupports::SimplySupported);
     let mut sim = Simulation::with_mesh(config, mesh).unwrap();

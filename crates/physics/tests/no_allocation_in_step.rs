@@ -65,7 +65,7 @@ fn steps_do_not_allocate() {
     }
     COUNTING.with(|c| c.set(false));
     let n = ALLOCATIONS.load(Ordering::SeqCst);
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     assert!(
         v.motion.d > 120.0,
         "the front wheel should have left the deck: x = {}",

@@ -26,7 +26,7 @@ fn settled(mut config: SimulationConfig, mesh: Option<Mesh>, front_axle: f64) ->
 fn midspan_bending_moment_of_a_simply_supported_beam() {
     let mesh = Mesh::beam(40.0, 40, Section::PAPER, BeamSupports::SimplySupported);
     let sim = settled(SimulationConfig::paper_example2(), Some(mesh), 27.0);
-    let p = sim.vehicle(0).r1;
+    let p = sim.vehicle(0).two_axle().r1;
     let exact = 13.0 * p;
     let m = sim.deck(20.0).moment;
     assert!(
@@ -38,7 +38,7 @@ fn midspan_bending_moment_of_a_simply_supported_beam() {
 #[test]
 fn pier_base_reactions_carry_the_vehicle_weight() {
     let sim = settled(SimulationConfig::paper_example2(), None, 67.0);
-    let p = sim.config().vehicles[0].clone();
+    let p = sim.config().vehicles[0].two_axle().unwrap().clone();
     let weight = p.total_mass() * sim.config().g;
     let piers: Vec<_> = (0..sim.pier_count()).map(|k| sim.pier_base(k)).collect();
     let vertical: f64 = piers.iter().map(|b| b.axial).sum();

@@ -1,8 +1,6 @@
 //! The low-rank (factorize-once) path against the monolithic oracle that assembles and
 //! factorizes the whole coupled matrix every step, and the factorization counter.
-use vbi_physics::{
-    AccelerationInput, Simulation, SimulationConfig, SolvePath, TwoAxleVehicleConfig,
-};
+use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath, VehicleConfig};
 
 fn run(config: SimulationConfig, steps: usize, a0: f64) -> (Simulation, Vec<Vec<f64>>) {
     let mut sim = Simulation::new(config).unwrap();
@@ -57,7 +55,7 @@ fn low_rank_and_monolithic_paths_agree_on_ex2_braking() {
 #[test]
 fn two_vehicles_agree_on_both_paths() {
     let mut config = SimulationConfig::paper_example2();
-    let mut second = TwoAxleVehicleConfig::paper();
+    let mut second = VehicleConfig::paper();
     second.x0 = -30.0;
     second.v0 = 25.0;
     config.vehicles.push(second);

@@ -2,21 +2,18 @@
 //! - at rest, axle loads (m_i + m3·D_j/D)·g (the paper's P_i + P_3i);
 //! - under a constant a0 on rigid ground the contact forces settle to R1x + R2x = −(m1+m2+m3)·a0
 //!   and the vertical load moves between the axles by the pitch equilibrium derived below.
-use vbi_physics::vehicle::two_axle;
-use vbi_physics::{
-    AccelerationInput, Simulation, SimulationConfig, TwoAxleVehicleConfig,
-};
+use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, TwoAxleParams};
 
 #[test]
 fn static_axle_loads() {
-    let p = TwoAxleVehicleConfig {
+    let p = TwoAxleParams {
         d1: 5.0,
         d2: 9.0,
         m1: 800.0,
         m2: 1200.0,
-        ..TwoAxleVehicleConfig::paper()
+        ..TwoAxleParams::paper()
     };
-    let (model, _) = two_axle(&p);
+    let model = p.assemble();
     let loads = model.static_wheel_loads(9.81);
     let d = p.d1 + p.d2;
     let front = (p.m1 + p.m3 * p.d2 / d) * 9.81;
@@ -40,7 +37,7 @@ fn a_vehicle_at_rest_stays_at_rest() {
     config.vehicles[0].v0 = 0.0;
     let mut sim = Simulation::new(config).unwrap();
     sim.step(1.0, &[AccelerationInput::held(0.0)]).unwrap();
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     assert_eq!((v.motion.d, v.motion.v), (-100.0, 0.0));
     assert!(v.v3.d.abs() < 1e-15 && v.u3.d.abs() < 1e-15);
     assert!((v.r1 - 98100.0).abs() < 1e-8 && (v.r2 - 98100.0).abs() < 1e-8);
@@ -59,9 +56,9 @@ fn constant_acceleration_loads_the_contacts_as_the_equilibrium_says() {
     //   ΔR1 = −Hc·m3·a0/D = −ΔR2: braking moves load to the front axle.
     for a0 in [-5.0, 2.0] {
         let mut config = SimulationConfig::paper_example2();
-        let p = &mut config.vehicles[0];
-        p.x0 = -1e4; // far from the deck: rigid ground all the way
-        p.v0 = 40.0;
+        config.vehicles[0].x0 = -1e4; // far from the deck: rigid ground all the way
+        config.vehicles[0].v0 = 40.0;
+        let p = config.vehicles[0].two_axle_mut();
         // Heavier suspension damping than the paper's so the 4.7 Hz surge mode settles in a
         // few seconds (the steady state does not depend on damping).
         for c in [&mut p.c1, &mut p.c2, &mut p.cx1, &mut p.cx2] {
@@ -71,7 +68,7 @@ fn constant_acceleration_loads_the_contacts_as_the_equilibrium_says() {
         let mut sim = Simulation::new(config).unwrap();
         // a0 = -5 for 6 s from 40 m/s stays above 0 m/s.
         sim.step(6.0, &[AccelerationInput::held(a0)]).unwrap();
-        let v = sim.vehicle(0);
+        let v = sim.vehicle(0).two_axle();
         let m = p.total_mass();
         let sum = v.r1x + v.r2x;
         assert!(

@@ -105,7 +105,7 @@ impl PaperCase {
     pub fn end_time(self) -> f64 {
         let (v0, a0, t_switch) = self.schedule();
         let cfg = self.config();
-        let distance = cfg.bridge.deck_length() + cfg.vehicles[0].wheel_base() - cfg.vehicles[0].x0;
+        let distance = cfg.bridge.deck_length() + cfg.vehicles[0].length() - cfg.vehicles[0].x0;
         let x_switch = v0 * t_switch + 0.5 * a0 * t_switch * t_switch;
         let t_leave = if x_switch >= distance {
             // v0 t + a0 t²/2 = distance during the acceleration phase.
@@ -128,7 +128,7 @@ impl PaperCase {
 
 /// The contract's vehicle outputs ([`CHANNELS`] order), then `w`, `u` of each deck sensor.
 pub fn channels(sim: &Simulation, sensors: &[f64]) -> Vec<f64> {
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     let mut out = vec![
         v.motion.d, v.motion.v, v.v3.d, v.phi.d, v.v1.d, v.v2.d, v.u3.d, v.u1.d, v.u2.d, v.r1,
         v.r2, v.r1x, v.r2x,

@@ -8,11 +8,12 @@
 //! channels are compared sample by sample. A channel's difference is its largest absolute
 //! difference over the run divided by the reference channel's peak magnitude.
 use crate::cases::PaperCase;
+use crate::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
 use vbi_physics::config::SimulationConfig;
 use vbi_physics::coupled::{AccelerationInput, Simulation};
 use vbi_physics::error::PhysicsError;
-use vbi_physics::outputs::{DeckResponse, VehicleResponse};
-use crate::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
+use vbi_physics::outputs::DeckResponse;
+use vbi_physics::TwoAxleResponse;
 
 /// Averaging window for the wheel and contact channels (s).
 pub const WINDOW: f64 = 0.02;
@@ -81,7 +82,7 @@ pub fn channels(case: PaperCase) -> Vec<Channel> {
     out
 }
 
-fn sample(deck: impl Fn(f64) -> DeckResponse, v: &VehicleResponse, sensors: &[f64]) -> Vec<f64> {
+fn sample(deck: impl Fn(f64) -> DeckResponse, v: &TwoAxleResponse, sensors: &[f64]) -> Vec<f64> {
     let mut row = Vec::new();
     for &x in sensors {
         let d = deck(x);
@@ -185,7 +186,7 @@ pub fn run_fe(case: PaperCase, elements_per_span: usize, dt: f64) -> Result<Seri
         dt,
         &mut sim,
         |sim, dt, a0| sim.step(dt, &[AccelerationInput::held(a0)]),
-        |sim| sample(|x| sim.deck(x), &sim.vehicle(0), &sensors),
+        |sim| sample(|x| sim.deck(x), &sim.vehicle(0).two_axle(), &sensors),
     )
 }
 
@@ -200,7 +201,13 @@ pub fn run_semi(
     let mut config = SemiAnalyticalConfig::paper_example2();
     config.bridge = fe.bridge.clone();
     config.bridge.elements_per_span = elements_per_span;
-    config.vehicle = fe.vehicles[0].clone();
+    let vehicle = &fe.vehicles[0];
+    config.vehicle = vehicle
+        .two_axle()
+        .expect("the paper cases are two-axle")
+        .clone();
+    config.x0 = vehicle.x0;
+    config.v0 = vehicle.v0;
     config.dt = dt;
     let mut semi = SemiAnalytical::new(config)?;
     let sensors = case.sensors();

@@ -10,17 +10,17 @@
 //!   makes the case smooth.
 //! - in the mesh: the midspan response of the paper's example 2 (case 1) under element
 //!   refinement, against 48 elements per span.
-use vbi_validation::cases::PaperCase;
 use vbi_physics::mesh::{BeamSupports, Mesh};
 use vbi_physics::{AccelerationInput, Section, Simulation, SimulationConfig};
+use vbi_validation::cases::PaperCase;
 
 /// Midspan deflection, body vertical displacement, pitch and longitudinal displacement at
 /// t = 0.6 s.
 fn smooth_case(dt: f64) -> [f64; 4] {
     let mut config = SimulationConfig::paper_example2();
-    let v = &mut config.vehicles[0];
+    let v = config.vehicles[0].two_axle_mut();
     (v.contact_k1, v.contact_k2, v.contact_kx1, v.contact_kx2) = (1e8, 1e8, 1e8, 1e8);
-    v.x0 = 14.0;
+    config.vehicles[0].x0 = 14.0;
     config.dt = dt;
     config.bridge.damping_ratio = 0.02;
     let mesh = Mesh::beam(40.0, 20, Section::PAPER, BeamSupports::SimplySupported);
@@ -29,7 +29,7 @@ fn smooth_case(dt: f64) -> [f64; 4] {
     for _ in 0..steps {
         sim.step(dt, &[AccelerationInput::held(-2.0)]).unwrap();
     }
-    let r = sim.vehicle(0);
+    let r = sim.vehicle(0).two_axle();
     [sim.deck(20.0).w.d, r.v3.d, r.phi.d, r.u3.d]
 }
 

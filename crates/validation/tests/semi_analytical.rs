@@ -8,8 +8,8 @@
 //! --nocapture`.
 use std::time::Instant;
 
+use vbi_physics::{BridgeConfig, PhysicsError, TwoAxleParams};
 use vbi_validation::semi_analytical::{SemiAnalytical, SemiAnalyticalConfig};
-use vbi_physics::{BridgeConfig, PhysicsError, TwoAxleVehicleConfig};
 
 const G: f64 = 9.81;
 
@@ -73,7 +73,7 @@ fn run(
     sample_every: usize,
     t_max: f64,
 ) -> Run {
-    config.vehicle.v0 = case.v0;
+    config.v0 = case.v0;
     let (dt, deck_length, wheel_base) = (
         config.dt,
         config.bridge.deck_length(),
@@ -115,16 +115,15 @@ fn run(
 }
 
 /// The paper's vehicle far before the deck, at rest or rolling on rigid ground.
-fn on_rigid_ground(vehicle: TwoAxleVehicleConfig, dt: f64) -> SemiAnalyticalConfig {
+fn on_rigid_ground(vehicle: TwoAxleParams, v0: f64, dt: f64) -> SemiAnalyticalConfig {
     SemiAnalyticalConfig {
         bridge: BridgeConfig {
             elements_per_span: 6,
             ..BridgeConfig::paper_example1()
         },
-        vehicle: TwoAxleVehicleConfig {
-            x0: -1e4,
-            ..vehicle
-        },
+        vehicle,
+        x0: -1e4,
+        v0,
         dt,
         ..SemiAnalyticalConfig::paper_example1()
     }
@@ -132,14 +131,13 @@ fn on_rigid_ground(vehicle: TwoAxleVehicleConfig, dt: f64) -> SemiAnalyticalConf
 
 #[test]
 fn vehicle_at_rest_on_rigid_ground_stays_at_rest_with_the_axle_loads() {
-    let vehicle = TwoAxleVehicleConfig {
-        v0: 0.0,
+    let vehicle = TwoAxleParams {
         d1: 5.0,
         d2: 9.0,
         m1: 800.0,
-        ..TwoAxleVehicleConfig::paper()
+        ..TwoAxleParams::paper()
     };
-    let mut sim = SemiAnalytical::new(on_rigid_ground(vehicle.clone(), 1e-4)).unwrap();
+    let mut sim = SemiAnalytical::new(on_rigid_ground(vehicle.clone(), 0.0, 1e-4)).unwrap();
     for _ in 0..1000 {
         let info = sim.step(0.0).unwrap();
         assert_eq!(info.iterations, 1);
@@ -175,8 +173,7 @@ fn vehicle_at_rest_on_rigid_ground_stays_at_rest_with_the_axle_loads() {
 #[test]
 fn steady_acceleration_on_rigid_ground_matches_the_free_body() {
     // Asymmetric vehicle, strong dampers so that it settles within a few seconds.
-    let vehicle = TwoAxleVehicleConfig {
-        v0: 20.0,
+    let vehicle = TwoAxleParams {
         d1: 5.0,
         d2: 8.0,
         hc: 1.5,
@@ -188,14 +185,14 @@ fn steady_acceleration_on_rigid_ground_matches_the_free_body() {
         c2: 3e5,
         cx1: 3e5,
         cx2: 3e5,
-        ..TwoAxleVehicleConfig::paper()
+        ..TwoAxleParams::paper()
     };
     for a0 in [-3.0, 2.0] {
         // A tight tolerance: at the paper's 1e-4 the accepted forces carry an iteration error of
         // up to 1e-4·Σ|R| ≈ 30 N, which the lightly damped 1 kHz wheel modes keep alive.
         let config = SemiAnalyticalConfig {
             tolerance: 1e-10,
-            ..on_rigid_ground(vehicle.clone(), 1e-4)
+            ..on_rigid_ground(vehicle.clone(), 20.0, 1e-4)
         };
         let mut sim = SemiAnalytical::new(config).unwrap();
         for _ in 0..40_000 {

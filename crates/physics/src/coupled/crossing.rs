@@ -23,12 +23,13 @@ use crate::vehicle::Direction;
 pub struct MassInverses {
     /// Cholesky factor of the bridge's consistent mass matrix.
     pub bridge: Cholesky,
-    /// Inverse vehicle mass matrices.
-    pub vehicles: Vec<DMatrix<f64>>,
+    /// Inverse vehicle mass matrices; `None` for a vehicle with massless points (a singular
+    /// mass matrix).
+    pub vehicles: Vec<Option<DMatrix<f64>>>,
 }
 
 impl MassInverses {
-    /// Factorizes the bridge mass and inverts the vehicle masses.
+    /// Factorizes the bridge mass and inverts the vehicle masses that are regular.
     pub fn new(
         bridge: &BridgeMatrices,
         vehicles: &[VehicleBlock],
@@ -37,16 +38,8 @@ impl MassInverses {
         let factor = Cholesky::new(bridge.mass.n(), &lower, "bridge mass")?;
         let vehicles = vehicles
             .iter()
-            .map(|v| {
-                v.model
-                    .mass
-                    .clone()
-                    .try_inverse()
-                    .ok_or(PhysicsError::NotPositiveDefinite {
-                        matrix: "vehicle mass",
-                    })
-            })
-            .collect::<Result<_, _>>()?;
+            .map(|v| v.model.mass.clone().try_inverse())
+            .collect();
         Ok(MassInverses {
             bridge: factor,
             vehicles,
@@ -106,10 +99,14 @@ impl Simulation {
                 };
                 end_shape.scatter(weight * delta_deck, &mut self.work.crossing_force);
                 crossed = true;
-                // The wheel's own force −k·g (+P) jumps only with literal switching.
+                // The wheel's own force −k·g (+P) jumps only with literal switching. A
+                // vehicle with massless points has no inverse mass: a massless wheel has no
+                // acceleration of its own to correct, and the jump reaches the masses through
+                // the suspension within the substep (the O(dt) impulse error of the plain
+                // trapezoidal rule, for that crossing only).
                 let delta_wheel = -spec.k * (g_after - g_before);
-                if delta_wheel != 0.0 {
-                    let inv = &self.masses.vehicles[spec.vehicle];
+                if let (true, Some(inv)) = (delta_wheel != 0.0, &self.masses.vehicles[spec.vehicle])
+                {
                     let col = spec.vehicle_dof - block.offset;
                     let dofs = &mut self.state.vehicles[spec.vehicle].dofs;
                     for (i, a) in dofs.a.iter_mut().enumerate() {

@@ -10,8 +10,9 @@
 //!     sim.step(0.01, &[AccelerationInput::held(-5.0)]).unwrap();
 //! }
 //! let v = sim.vehicle(0);
-//! assert!((v.motion.v - 29.5).abs() < 1e-12);
-//! assert!(v.r1x > 0.0); // braking pushes the deck forward
+//! assert!((v.motion().v - 29.5).abs() < 1e-12);
+//! let (_, r1x) = v.wheel_force(0);
+//! assert!(r1x > 0.0); // braking pushes the deck forward
 //! ```
 mod contact;
 mod crossing;
@@ -30,7 +31,7 @@ use super::error::PhysicsError;
 use super::kinematics::AveragedMotion;
 use super::mesh::Mesh;
 use super::state::{ContactState, Dofs, State, VehicleState};
-use super::vehicle::{two_axle, Direction, TwoAxleDofs, VehicleModel};
+use super::vehicle::{Direction, VehicleModel};
 use operator::StepOperator;
 
 /// The averaged acceleration input of one vehicle over a step: `a0(τ) = a0 + slope·τ` for τ
@@ -61,16 +62,23 @@ pub struct Counters {
     pub steps: u64,
 }
 
-/// One vehicle of the simulation: its model, its named DOFs, and where its DOFs start in the
-/// global vehicle DOF vector.
+/// One vehicle of the simulation: its model, where its DOFs start in the global vehicle DOF
+/// vector and where its contacts start in the contact list.
 #[derive(Debug, Clone)]
 pub struct VehicleBlock {
     /// The assembled vehicle.
     pub model: VehicleModel,
-    /// Named DOFs of the two-axle vehicle.
-    pub dofs: TwoAxleDofs,
     /// Index of its first DOF in the global vehicle DOF vector.
     pub offset: usize,
+    /// Index of its first contact; it has two per wheel (vertical, longitudinal).
+    pub first_contact: usize,
+}
+
+impl VehicleBlock {
+    /// The range of its contacts in the contact list.
+    pub fn contacts(&self) -> std::ops::Range<usize> {
+        self.first_contact..self.first_contact + 2 * self.model.wheels.len()
+    }
 }
 
 /// Preallocated per-step vectors.
@@ -135,7 +143,8 @@ impl Simulation {
         let mut contacts = Vec::new();
         let mut offset = 0;
         for (index, params) in config.vehicles.iter().enumerate() {
-            let (model, dofs) = two_axle(params);
+            let model = params.kind.assemble();
+            let first_contact = contacts.len();
             let loads = model.static_wheel_loads(config.g);
             for (wheel, load) in model.wheels.iter().zip(loads) {
                 for (direction, k, dof, p) in [
@@ -165,8 +174,8 @@ impl Simulation {
             let n = model.n_dofs();
             vehicles.push(VehicleBlock {
                 model,
-                dofs,
                 offset,
+                first_contact,
             });
             offset += n;
         }

@@ -90,7 +90,7 @@ impl StepOperator {
                     .collect::<Result<Vec<_>, _>>()?;
                 let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
                 let coupling = contact_coupling(contacts, &vehicle_inverse, &offsets);
-                let wheels = contacts.len() / 2;
+                let wheels: usize = vehicles.iter().map(|v| v.model.wheels.len()).sum();
                 PathData::LowRank(Box::new(LowRankData {
                     factor,
                     cache: ColumnCache::new(n_b, (12 * wheels).min(n_b).max(1)),
@@ -99,12 +99,8 @@ impl StepOperator {
                     blocks: contacts
                         .iter()
                         .map(|c| {
-                            let start = contacts
-                                .iter()
-                                .position(|d| d.vehicle == c.vehicle)
-                                .unwrap_or(0);
-                            let len = contacts.iter().filter(|d| d.vehicle == c.vehicle).count();
-                            (start, start + len)
+                            let range = vehicles[c.vehicle].contacts();
+                            (range.start, range.end)
                         })
                         .collect(),
                     work: ContactWork::new(contacts.len()),

@@ -1,53 +1,23 @@
-//! Reading the response: vehicle DOFs and contact forces, the deck at any point (Hermite and
+//! Reading the response: a view of each vehicle (DOFs, wheel forces, channels), the deck at any point (Hermite and
 //! linear interpolation of the element under it), and the pier base reactions.
 use super::Simulation;
 use crate::assembly::element_matrices;
 use crate::element::wheel::{hermite, hermite_second_derivative, linear};
 use crate::mesh::{THETA, U, W};
-use crate::outputs::{DeckResponse, Kin, PierBaseForces, VehicleResponse};
-use crate::state::Dofs;
+use crate::outputs::{DeckResponse, Kin, PierBaseForces};
+use crate::vehicle::VehicleView;
 use nalgebra::SVector;
 
-fn kin(dofs: &Dofs, i: usize) -> Kin {
-    Kin {
-        d: dofs.d[i],
-        v: dofs.v[i],
-        a: dofs.a[i],
-    }
-}
-
 impl Simulation {
-    /// The response of vehicle `k` (panics if `k` is out of range).
-    pub fn vehicle(&self, k: usize) -> VehicleResponse {
+    /// The response of vehicle `k` (panics if `k` is out of range): a view that reads the
+    /// state in place.
+    pub fn vehicle(&self, k: usize) -> VehicleView<'_> {
         let block = &self.vehicles[k];
-        let state = &self.state.vehicles[k];
-        let dofs = &state.dofs;
-        let (body, front, rear) = (block.dofs.body, block.dofs.front, block.dofs.rear);
-        // Contacts are stored per vehicle, per wheel (front, rear), vertical then longitudinal.
-        let first = self
-            .contacts
-            .iter()
-            .position(|c| c.vehicle == k)
-            .unwrap_or(0);
-        let force = |i: usize| self.state.contacts[first + i].force;
-        VehicleResponse {
-            motion: Kin {
-                d: state.motion.x,
-                v: state.motion.v,
-                a: state.motion.a,
-            },
-            u3: kin(dofs, body.dofs[0]),
-            v3: kin(dofs, body.dofs[1]),
-            phi: kin(dofs, body.dofs[2]),
-            u1: kin(dofs, front.dofs[0]),
-            v1: kin(dofs, front.dofs[1]),
-            u2: kin(dofs, rear.dofs[0]),
-            v2: kin(dofs, rear.dofs[1]),
-            r1: force(0),
-            r1x: force(1),
-            r2: force(2),
-            r2x: force(3),
-        }
+        VehicleView::new(
+            &block.model,
+            &self.state.vehicles[k],
+            &self.state.contacts[block.contacts()],
+        )
     }
 
     /// The deck response at `x` (m from the left end); zero off the deck. At an interior node

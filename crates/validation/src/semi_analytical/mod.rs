@@ -70,15 +70,16 @@ pub mod bridge;
 pub mod contact;
 pub mod vehicle;
 
-use vbi_physics::config::{BridgeConfig, SimulationConfig, TwoAxleVehicleConfig};
-use vbi_physics::error::PhysicsError;
+use bridge::BridgeIntegrator;
+use contact::{ContactForces, ContactSprings, Crossing, RoadDisplacement, WheelSupport};
+use vbi_physics::config::{BridgeConfig, SimulationConfig};
+use vbi_physics::error::{Param, PhysicsError};
 use vbi_physics::kinematics::AveragedMotion;
 use vbi_physics::mesh::Mesh;
 use vbi_physics::newmark::NewmarkParams;
-use vbi_physics::outputs::{DeckResponse, Kin, VehicleResponse};
+use vbi_physics::outputs::{DeckResponse, Kin};
 use vbi_physics::roughness::RoadProfile;
-use bridge::BridgeIntegrator;
-use contact::{ContactForces, ContactSprings, Crossing, RoadDisplacement, WheelSupport};
+use vbi_physics::{TwoAxleParams, TwoAxleResponse, VehicleConfig, VehicleKind};
 use vehicle::{Vec7, VehicleIntegrator};
 
 /// Everything the semi-theoretical scheme needs.
@@ -86,8 +87,12 @@ use vehicle::{Vec7, VehicleIntegrator};
 pub struct SemiAnalyticalConfig {
     /// The bridge (the paper uses 20 elements per span for this scheme).
     pub bridge: BridgeConfig,
-    /// The two-axle vehicle, with its start position x0 and speed v0.
-    pub vehicle: TwoAxleVehicleConfig,
+    /// The two-axle vehicle.
+    pub vehicle: TwoAxleParams,
+    /// Initial front-axle position x0 (m).
+    pub x0: f64,
+    /// Initial speed v0 (m/s).
+    pub v0: f64,
     /// Newmark constants, for the vehicle and the bridge alike.
     pub newmark: NewmarkParams,
     /// Time step (s, > 0 and ≤ 1); the iteration needs dt below about 3e-4 s (see the module doc).
@@ -113,7 +118,9 @@ impl SemiAnalyticalConfig {
                 elements_per_span: 20,
                 ..BridgeConfig::paper_example2()
             },
-            vehicle: TwoAxleVehicleConfig::paper(),
+            vehicle: TwoAxleParams::paper(),
+            x0: 0.0,
+            v0: 30.0,
             newmark: NewmarkParams::AVERAGE_ACCELERATION,
             dt: 1e-5,
             g: 9.81,
@@ -141,7 +148,11 @@ impl SemiAnalyticalConfig {
     pub fn validate(&self) -> Result<(), PhysicsError> {
         SimulationConfig {
             bridge: self.bridge.clone(),
-            vehicles: vec![self.vehicle.clone()],
+            vehicles: vec![VehicleConfig {
+                kind: VehicleKind::TwoAxle(self.vehicle.clone()),
+                x0: self.x0,
+                v0: self.v0,
+            }],
             newmark: self.newmark,
             dt: self.dt,
             g: self.g,
@@ -152,14 +163,14 @@ impl SemiAnalyticalConfig {
         .validate()?;
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(PhysicsError::ParamOutOfRange {
-                name: "semiAnalytical.tolerance".into(),
+                param: Param::Named("semiAnalytical.tolerance"),
                 value: self.tolerance,
                 allowed: "> 0 and < 1",
             });
         }
         if !(1..=1_000_000).contains(&self.max_iterations) {
             return Err(PhysicsError::ParamOutOfRange {
-                name: "semiAnalytical.maxIterations".into(),
+                param: Param::Named("semiAnalytical.maxIterations"),
                 value: self.max_iterations as f64,
                 allowed: ">= 1 and <= 1000000",
             });
@@ -210,8 +221,8 @@ impl SemiAnalytical {
             offsets: [RoadDisplacement::default(); 2],
         };
         let motion = AveragedMotion {
-            x: v.x0,
-            v: v.v0,
+            x: config.x0,
+            v: config.v0,
             a: 0.0,
         };
         let supports = wheel_supports(&mesh, &config, motion.x);
@@ -340,7 +351,7 @@ impl SemiAnalytical {
     }
 
     /// The vehicle response in the contract's frame (Z up, pitch nose-up).
-    pub fn vehicle(&self) -> VehicleResponse {
+    pub fn vehicle(&self) -> TwoAxleResponse {
         let (d, v, a) = (&self.vehicle.d, &self.vehicle.v, &self.vehicle.a);
         // Paper frame → contract frame: vertical and pitch change sign, longitudinal do not.
         let kin = |dof: usize, sign: f64| Kin {
@@ -348,7 +359,7 @@ impl SemiAnalytical {
             v: sign * v[dof],
             a: sign * a[dof],
         };
-        VehicleResponse {
+        TwoAxleResponse {
             motion: Kin {
                 d: self.motion.x,
                 v: self.motion.v,

@@ -14,9 +14,9 @@
 //! static equilibrium on rigid ground, where the suspension springs already carry the body.
 use nalgebra::{SMatrix, SVector};
 
-use vbi_physics::config::TwoAxleVehicleConfig;
 use vbi_physics::error::PhysicsError;
 use vbi_physics::newmark::NewmarkCoefficients;
+use vbi_physics::TwoAxleParams;
 
 /// Number of vehicle DOFs.
 pub const N_DOF: usize = 7;
@@ -47,25 +47,25 @@ pub type Mat7 = SMatrix<f64, N_DOF, N_DOF>;
 pub type Vec7 = SVector<f64, N_DOF>;
 
 /// The mass matrix of Eq. 14: `diag(I, m3, m1, m2, m3, m1, m2)`.
-pub fn mass_matrix(v: &TwoAxleVehicleConfig) -> Mat7 {
+pub fn mass_matrix(v: &TwoAxleParams) -> Mat7 {
     Mat7::from_diagonal(&Vec7::from_column_slice(&[
         v.inertia, v.m3, v.m1, v.m2, v.m3, v.m1, v.m2,
     ]))
 }
 
 /// The damping matrix [C] of Eq. 14 (the suspension dampers c1, c2, cx1, cx2).
-pub fn damping_matrix(v: &TwoAxleVehicleConfig) -> Mat7 {
+pub fn damping_matrix(v: &TwoAxleParams) -> Mat7 {
     suspension_matrix(v, [v.c1, v.c2, v.cx1, v.cx2])
 }
 
 /// The stiffness matrix [K] of Eq. 14 (the suspension springs k1, k2, kx1, kx2).
-pub fn stiffness_matrix(v: &TwoAxleVehicleConfig) -> Mat7 {
+pub fn stiffness_matrix(v: &TwoAxleParams) -> Mat7 {
     suspension_matrix(v, [v.k1, v.k2, v.kx1, v.kx2])
 }
 
 /// [C] and [K] of Eq. 14 share one pattern; `s = [s1, s2, sx1, sx2]` are the dampers or the
 /// springs. Written row by row exactly as printed.
-fn suspension_matrix(v: &TwoAxleVehicleConfig, s: [f64; 4]) -> Mat7 {
+fn suspension_matrix(v: &TwoAxleParams, s: [f64; 4]) -> Mat7 {
     let [s1, s2, sx1, sx2] = s;
     let (d1, d2, hc) = (v.d1, v.d2, v.hc);
     let sx = sx1 + sx2;
@@ -84,7 +84,7 @@ fn suspension_matrix(v: &TwoAxleVehicleConfig, s: [f64; 4]) -> Mat7 {
 
 /// The static axle loads `P_i + P_3i = (m_i + m3·D_j/D)·g` (N), front first: the contact
 /// forces of the vehicle at rest on rigid ground.
-pub fn static_axle_loads(v: &TwoAxleVehicleConfig, g: f64) -> [f64; 2] {
+pub fn static_axle_loads(v: &TwoAxleParams, g: f64) -> [f64; 2] {
     let d = v.wheel_base();
     [(v.m1 + v.m3 * v.d2 / d) * g, (v.m2 + v.m3 * v.d1 / d) * g]
 }
@@ -92,7 +92,7 @@ pub fn static_axle_loads(v: &TwoAxleVehicleConfig, g: f64) -> [f64; 2] {
 /// The load vector P̄_F of Eqs. 14 and 20 for the total contact forces `r` (vertical,
 /// compression positive, including the static share, front first), `rx` (longitudinal force
 /// of each wheel on the road, +X) and the averaged acceleration `a0` (m/s²).
-pub fn load_vector(v: &TwoAxleVehicleConfig, g: f64, r: [f64; 2], rx: [f64; 2], a0: f64) -> Vec7 {
+pub fn load_vector(v: &TwoAxleParams, g: f64, r: [f64; 2], rx: [f64; 2], a0: f64) -> Vec7 {
     let static_loads = static_axle_loads(v, g);
     let mut p = Vec7::zeros();
     for wheel in 0..2 {
@@ -126,10 +126,7 @@ pub struct VehicleIntegrator {
 impl VehicleIntegrator {
     /// Builds the matrices of Eq. 14 and factorizes the effective matrix; the vehicle starts
     /// at rest in its static equilibrium (all DOFs zero).
-    pub fn new(
-        v: &TwoAxleVehicleConfig,
-        coefficients: NewmarkCoefficients,
-    ) -> Result<Self, PhysicsError> {
+    pub fn new(v: &TwoAxleParams, coefficients: NewmarkCoefficients) -> Result<Self, PhysicsError> {
         let (mass, damping, stiffness) = (mass_matrix(v), damping_matrix(v), stiffness_matrix(v));
         let effective = (stiffness + mass * coefficients.mass + damping * coefficients.damping)
             .cholesky()
@@ -192,7 +189,7 @@ mod tests {
     /// The contract: [K] of Eq. 14 is Σ k_j b_j b_jᵀ with the elongations e_j = b_j · q.
     #[test]
     fn eq14_stiffness_is_the_hessian_of_the_spring_energy() {
-        let v = TwoAxleVehicleConfig {
+        let v = TwoAxleParams {
             k1: 1.0e6,
             k2: 2.0e6,
             kx1: 3.0e6,
@@ -200,7 +197,7 @@ mod tests {
             d1: 6.0,
             d2: 8.0,
             hc: 1.5,
-            ..TwoAxleVehicleConfig::paper()
+            ..TwoAxleParams::paper()
         };
         let mut elongations = [Vec7::zeros(); 4];
         (elongations[0][V3], elongations[0][PHI], elongations[0][V1]) = (1.0, v.d1, -1.0);
@@ -216,10 +213,10 @@ mod tests {
 
     #[test]
     fn static_loads_balance_the_weight_and_the_pitch() {
-        let v = TwoAxleVehicleConfig {
+        let v = TwoAxleParams {
             d1: 5.0,
             d2: 9.0,
-            ..TwoAxleVehicleConfig::paper()
+            ..TwoAxleParams::paper()
         };
         let [p1, p2] = static_axle_loads(&v, 9.81);
         assert!((p1 + p2 - v.total_mass() * 9.81).abs() < 1e-9);

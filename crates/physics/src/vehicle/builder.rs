@@ -1,17 +1,10 @@
-//! Vehicles assembled from the paper's section 4 elements: lumped masses (Eq. 28),
-//! spring-dampers (Eq. 27) attached through rigid links (Eqs. 29–31), and moving wheel
-//! elements (Eqs. 23–26) that connect each wheel to the road.
-//!
-//! A vehicle's DOFs are measured from its static equilibrium on rigid ground under gravity,
-//! so gravity never appears in its equations: the static contact forces go to the road as
-//! constant loads instead. Longitudinal DOFs are relative to the averaged motion (section
-//! 4.4): every mass gets the inertia force `−m·a0` along X.
+//! The vehicle builder: lumped masses, spring-dampers on rigid links and moving wheels,
+//! assembled into a [`VehicleModel`] with its DOF names and output channels.
 use nalgebra::DMatrix;
 
-use super::config::TwoAxleVehicleConfig;
-use super::element::mass::LumpedMass;
-use super::element::spring_damper::SpringDamper;
-use super::rigid_link::RigidLink;
+use crate::element::mass::LumpedMass;
+use crate::element::spring_damper::SpringDamper;
+use crate::rigid_link::RigidLink;
 
 /// Direction of a spring-damper or contact spring.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,9 +22,10 @@ pub struct BodyNode {
     pub dofs: [usize; 3],
 }
 
-/// A wheel node with DOFs (u, w); it has no rotary inertia.
+/// A point mass node with DOFs (u, w) and no rotary inertia: a wheel, or the body of a
+/// sprung mass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct WheelNode {
+pub struct PointNode {
     /// DOF indices of u, w within the vehicle.
     pub dofs: [usize; 2],
 }
@@ -39,8 +33,8 @@ pub struct WheelNode {
 /// A point a spring-damper attaches to.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Attachment {
-    /// A wheel node itself.
-    Wheel(WheelNode),
+    /// A point node itself.
+    Point(PointNode),
     /// A slave point rigidly linked to a body node.
     Body(BodyNode, RigidLink),
 }
@@ -49,8 +43,8 @@ impl Attachment {
     /// The weights of the vehicle DOFs in this point's displacement along `direction`.
     fn gather(&self, direction: Direction) -> Vec<(usize, f64)> {
         match (self, direction) {
-            (Attachment::Wheel(w), Direction::Longitudinal) => vec![(w.dofs[0], 1.0)],
-            (Attachment::Wheel(w), Direction::Vertical) => vec![(w.dofs[1], 1.0)],
+            (Attachment::Point(w), Direction::Longitudinal) => vec![(w.dofs[0], 1.0)],
+            (Attachment::Point(w), Direction::Vertical) => vec![(w.dofs[1], 1.0)],
             (Attachment::Body(b, link), dir) => {
                 let weights = match dir {
                     Direction::Longitudinal => link.along_x(),
@@ -67,35 +61,69 @@ impl Attachment {
     }
 }
 
-/// A wheel's two contact springs (moving wheel elements) to the road under it.
+/// A wheel's contact with the road under it: two penalty springs (moving wheel elements,
+/// section 4.1), vertical and longitudinal, bilateral (the wheel never leaves the road).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelContact {
-    /// Distance of the wheel behind the vehicle's reference point, the front axle (m).
+    /// Distance of the wheel behind the vehicle's reference point, the first axle (m).
     pub offset: f64,
     /// The wheel node.
-    pub node: WheelNode,
+    pub node: PointNode,
     /// Vertical contact stiffness K (N/m).
     pub k_vertical: f64,
     /// Longitudinal contact stiffness Kx (N/m).
     pub k_longitudinal: f64,
 }
 
+/// What an output channel reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// A vehicle DOF (its displacement, velocity and acceleration).
+    Dof(usize),
+    /// The vertical contact force of wheel j (compression positive, N).
+    WheelVertical(usize),
+    /// The longitudinal force of wheel j on the road (+X, N).
+    WheelLongitudinal(usize),
+    /// A quantity the kind does not have (e.g. the pitch of a sprung mass): reads 0.
+    Zero,
+}
+
+/// A named output channel of a vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    /// The channel's name: a DOF name (`v3`), `body.w`, `body.pitch`, `axle[j].R`,
+    /// `axle[j].Rx` (j from 1, front first).
+    pub name: String,
+    /// What it reads.
+    pub quantity: Quantity,
+}
+
+/// A channel resolved once by [`VehicleModel::channel_id`]; reading it is an index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChannelId(pub(crate) usize);
+
 /// The assembled vehicle: matrices over its own DOFs (suspension only, no contact springs),
-/// its wheels, and the loads that define its static state.
+/// its wheels, the loads that define its static state, its DOF names and channels.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleModel {
-    /// Mass matrix (kg, kg m²).
+    /// The kind's name (e.g. `two_axle`).
+    pub kind: &'static str,
+    /// Mass matrix (kg, kg m²); may be singular (massless wheels).
     pub mass: DMatrix<f64>,
     /// Damping matrix (N s/m).
     pub damping: DMatrix<f64>,
     /// Stiffness matrix without the contact springs (N/m).
     pub stiffness: DMatrix<f64>,
-    /// The wheels, front first.
+    /// The wheels, front first; the axle count is their number.
     pub wheels: Vec<WheelContact>,
     /// 1 on the DOFs that move with a rigid translation along X, 0 elsewhere.
     pub longitudinal: Vec<f64>,
     /// 1 on the DOFs that move with a rigid translation along Z, 0 elsewhere.
     pub vertical: Vec<f64>,
+    /// The name of each DOF (e.g. `u3`, `v3`, `phi`).
+    pub dof_names: Vec<&'static str>,
+    /// The output channels.
+    pub channels: Vec<Channel>,
 }
 
 /// Builds a [`VehicleModel`] element by element.
@@ -107,7 +135,8 @@ pub struct VehicleBuilder {
     longitudinal: Vec<usize>,
     vertical: Vec<usize>,
     wheels: Vec<WheelContact>,
-    n_dofs: usize,
+    names: Vec<&'static str>,
+    channels: Vec<Channel>,
 }
 
 impl VehicleBuilder {
@@ -116,10 +145,11 @@ impl VehicleBuilder {
         Self::default()
     }
 
-    /// Adds a rigid body (lumped mass with rotary inertia, Eq. 28) with DOFs (u, w, θ).
-    pub fn body(&mut self, mass: LumpedMass) -> BodyNode {
-        let d = self.n_dofs;
-        self.n_dofs += 3;
+    /// Adds a rigid body (lumped mass with rotary inertia, Eq. 28) with DOFs (u, w, θ) named
+    /// `names`.
+    pub fn body(&mut self, mass: LumpedMass, names: [&'static str; 3]) -> BodyNode {
+        let d = self.names.len();
+        self.names.extend(names);
         for (k, m) in mass.diagonal().into_iter().enumerate() {
             self.mass.push((d + k, m));
         }
@@ -130,15 +160,16 @@ impl VehicleBuilder {
         }
     }
 
-    /// Adds a wheel node (lumped mass without rotary inertia) with DOFs (u, w).
-    pub fn wheel(&mut self, mass: f64) -> WheelNode {
-        let d = self.n_dofs;
-        self.n_dofs += 2;
+    /// Adds a point mass (a wheel, or a body without pitch) with DOFs (u, w) named `names`;
+    /// `mass` may be 0.
+    pub fn point(&mut self, mass: f64, names: [&'static str; 2]) -> PointNode {
+        let d = self.names.len();
+        self.names.extend(names);
         self.mass.push((d, mass));
         self.mass.push((d + 1, mass));
         self.longitudinal.push(d);
         self.vertical.push(d + 1);
-        WheelNode { dofs: [d, d + 1] }
+        PointNode { dofs: [d, d + 1] }
     }
 
     /// Adds a spring-damper (Eq. 27) between two attachments along `direction`; a body
@@ -165,11 +196,11 @@ impl VehicleBuilder {
         }
     }
 
-    /// Adds a moving wheel element (section 4.1) at a wheel node, `offset` metres behind the
-    /// vehicle's reference point.
+    /// Adds a moving wheel element (section 4.1) at a point node, `offset` metres behind the
+    /// vehicle's reference point (the first axle).
     pub fn moving_wheel(
         &mut self,
-        node: WheelNode,
+        node: PointNode,
         offset: f64,
         k_vertical: f64,
         k_longitudinal: f64,
@@ -182,9 +213,19 @@ impl VehicleBuilder {
         });
     }
 
-    /// Assembles the matrices.
-    pub fn build(self) -> VehicleModel {
-        let n = self.n_dofs;
+    /// Declares a named output channel (every DOF is one already, under its name).
+    pub fn channel(&mut self, name: &str, quantity: Quantity) {
+        self.channels.push(Channel {
+            name: name.to_string(),
+            quantity,
+        });
+    }
+
+    /// Assembles the matrices. The channels are the DOFs by name, the kind's own, then
+    /// `axle[j].R` and `axle[j].Rx` per wheel; `body.w` and `body.pitch` read 0 unless the
+    /// kind declared them.
+    pub fn build(mut self, kind: &'static str) -> VehicleModel {
+        let n = self.names.len();
         let mut mass = DMatrix::zeros(n, n);
         for (i, m) in self.mass {
             mass[(i, i)] += m;
@@ -202,70 +243,65 @@ impl VehicleBuilder {
             dofs.iter().for_each(|&d| v[d] = 1.0);
             v
         };
+        let mut channels: Vec<Channel> = self
+            .names
+            .iter()
+            .enumerate()
+            .map(|(i, name)| Channel {
+                name: name.to_string(),
+                quantity: Quantity::Dof(i),
+            })
+            .collect();
+        for generic in ["body.w", "body.pitch"] {
+            if !self.channels.iter().any(|c| c.name == generic) {
+                self.channels.push(Channel {
+                    name: generic.to_string(),
+                    quantity: Quantity::Zero,
+                });
+            }
+        }
+        channels.append(&mut self.channels);
+        for j in 0..self.wheels.len() {
+            channels.push(Channel {
+                name: format!("axle[{}].R", j + 1),
+                quantity: Quantity::WheelVertical(j),
+            });
+            channels.push(Channel {
+                name: format!("axle[{}].Rx", j + 1),
+                quantity: Quantity::WheelLongitudinal(j),
+            });
+        }
         VehicleModel {
+            kind,
             longitudinal: indicator(&self.longitudinal),
             vertical: indicator(&self.vertical),
             mass,
             damping,
             stiffness,
             wheels: self.wheels,
+            dof_names: self.names,
+            channels,
         }
     }
-}
-
-/// Named DOFs of the two-axle vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TwoAxleDofs {
-    /// The body: u3, w3 (v3 of the contract), phi.
-    pub body: BodyNode,
-    /// The front wheel: u1, w1.
-    pub front: WheelNode,
-    /// The rear wheel: u2, w2.
-    pub rear: WheelNode,
-}
-
-/// The two-axle vehicle of the paper's Fig. 1, from three lumped masses, four spring-dampers
-/// on rigid links (at D1 ahead, D2 behind and Hc below the body centre) and two moving wheels.
-pub fn two_axle(p: &TwoAxleVehicleConfig) -> (VehicleModel, TwoAxleDofs) {
-    let mut b = VehicleBuilder::new();
-    let body = b.body(LumpedMass {
-        m: p.m3,
-        iy: p.inertia,
-    });
-    let front = b.wheel(p.m1);
-    let rear = b.wheel(p.m2);
-    let front_link = Attachment::Body(
-        body,
-        RigidLink {
-            dx: p.d1,
-            dz: -p.hc,
-        },
-    );
-    let rear_link = Attachment::Body(
-        body,
-        RigidLink {
-            dx: -p.d2,
-            dz: -p.hc,
-        },
-    );
-    let suspension = [
-        (front_link, front, Direction::Vertical, p.k1, p.c1),
-        (rear_link, rear, Direction::Vertical, p.k2, p.c2),
-        (front_link, front, Direction::Longitudinal, p.kx1, p.cx1),
-        (rear_link, rear, Direction::Longitudinal, p.kx2, p.cx2),
-    ];
-    for (top, wheel, dir, k, c) in suspension {
-        b.spring_damper(top, Attachment::Wheel(wheel), dir, SpringDamper { k, c });
-    }
-    b.moving_wheel(front, 0.0, p.contact_k1, p.contact_kx1);
-    b.moving_wheel(rear, p.wheel_base(), p.contact_k2, p.contact_kx2);
-    (b.build(), TwoAxleDofs { body, front, rear })
 }
 
 impl VehicleModel {
     /// Number of DOFs.
     pub fn n_dofs(&self) -> usize {
         self.mass.nrows()
+    }
+
+    /// Number of axles (wheels).
+    pub fn axle_count(&self) -> usize {
+        self.wheels.len()
+    }
+
+    /// The channel named `name`, resolved once (then read by index).
+    pub fn channel_id(&self, name: &str) -> Option<ChannelId> {
+        self.channels
+            .iter()
+            .position(|c| c.name == name)
+            .map(ChannelId)
     }
 
     /// The stiffness with the contact springs to rigid ground added.

@@ -1,0 +1,135 @@
+//! Vehicles assembled from the paper's section 4 elements: lumped masses (Eq. 28),
+//! spring-dampers (Eq. 27) attached through rigid links (Eqs. 29–31), and moving wheel
+//! elements (Eqs. 23–26) that connect each wheel to the road.
+//!
+//! A vehicle's DOFs are measured from its static equilibrium on rigid ground under gravity,
+//! so gravity never appears in its equations: the static contact forces go to the road as
+//! constant loads instead. Longitudinal DOFs are relative to the averaged motion (section
+//! 4.4): every mass gets the inertia force `−m·a0` along X.
+//!
+//! A vehicle **kind** ([`VehicleKind`]) is a parameter struct that declares, through the
+//! [`VehicleBuilder`], its masses, spring-dampers, rigid links and wheels (any number, at
+//! offsets behind the first axle), the names of its DOFs and its output channels; the axle
+//! count is its number of wheels. The coupled solver, the crossings, the state and the
+//! responses only see the assembled [`VehicleModel`], so they work for any kind, any number of
+//! wheels and any number of vehicles. A kind may have no body (a moving-force model: then
+//! `body.w` and `body.pitch` read 0) or several bodies, and massless points (a wheel with
+//! `m = 0`): only the Newmark effective matrix `K + K_contact + M/(β dt²) + γ C/(β dt)` has to
+//! be positive definite, which the contact springs guarantee for a massless wheel.
+//!
+//! # Adding a kind
+//! Only this module and its tests change:
+//! 1. a file `<kind>.rs` with the parameter struct (with its documented, cited defaults), its
+//!    `validate(index)` (errors as [`Param::Vehicle`](crate::error::Param) with the kind's own
+//!    parameter names) and its `assemble()` through the [`VehicleBuilder`] (DOF names, wheels
+//!    front first, the `body.w` / `body.pitch` channels and any named ones of its own);
+//! 2. a variant of [`VehicleKind`] and its arm in each `match` of this file;
+//! 3. a test in `crates/physics/tests` against an independent solution.
+mod builder;
+pub mod two_axle;
+mod view;
+
+pub use builder::{
+    Attachment, BodyNode, Channel, ChannelId, Direction, PointNode, Quantity, VehicleBuilder,
+    VehicleModel, WheelContact,
+};
+pub use two_axle::{TwoAxleParams, TwoAxleResponse};
+pub use view::VehicleView;
+
+use crate::error::check::{non_negative, out_of_range};
+use crate::error::{Param, PhysicsError};
+
+/// The kind of a vehicle with its own parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VehicleKind {
+    /// The paper's two-axle, 7-DOF vehicle of Fig. 1 (the default).
+    TwoAxle(TwoAxleParams),
+}
+
+impl VehicleKind {
+    /// The kind's name (as in the traffic contract, e.g. `two_axle`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            VehicleKind::TwoAxle(_) => two_axle::NAME,
+        }
+    }
+
+    /// Checks the kind's parameters; errors name them as vehicle `index`'s fields.
+    pub fn validate(&self, index: usize) -> Result<(), PhysicsError> {
+        match self {
+            VehicleKind::TwoAxle(p) => p.validate(index),
+        }
+    }
+
+    /// Assembles the vehicle's matrices, wheels, DOF names and channels.
+    pub fn assemble(&self) -> VehicleModel {
+        match self {
+            VehicleKind::TwoAxle(p) => p.assemble(),
+        }
+    }
+
+    /// Distance from the first to the last axle (m).
+    pub fn length(&self) -> f64 {
+        match self {
+            VehicleKind::TwoAxle(p) => p.wheel_base(),
+        }
+    }
+}
+
+/// One vehicle of a simulation: its kind and where and how fast it starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleConfig {
+    /// The kind with its parameters.
+    pub kind: VehicleKind,
+    /// Initial position of the first axle x0 (m); 0 = first wheel just entering the deck.
+    pub x0: f64,
+    /// Initial speed v0 (m/s, ≥ 0).
+    pub v0: f64,
+}
+
+impl VehicleConfig {
+    /// The paper's two-axle vehicle (section 5) at v0 = 30 m/s entering the deck.
+    pub fn paper() -> Self {
+        VehicleConfig {
+            kind: VehicleKind::TwoAxle(TwoAxleParams::paper()),
+            x0: 0.0,
+            v0: 30.0,
+        }
+    }
+
+    /// The two-axle parameters, if this is a two-axle vehicle.
+    pub fn two_axle(&self) -> Option<&TwoAxleParams> {
+        match &self.kind {
+            VehicleKind::TwoAxle(p) => Some(p),
+        }
+    }
+
+    /// The two-axle parameters for editing, e.g.
+    /// `config.vehicles[0].two_axle_mut().m3 = 20e3` on [`SimulationConfig::paper_example2`].
+    ///
+    /// # Panics
+    /// If the vehicle is of another kind (a configuration-building error of the caller).
+    ///
+    /// [`SimulationConfig::paper_example2`]: crate::SimulationConfig::paper_example2
+    pub fn two_axle_mut(&mut self) -> &mut TwoAxleParams {
+        match &mut self.kind {
+            VehicleKind::TwoAxle(p) => p,
+        }
+    }
+
+    /// Distance from the first to the last axle (m).
+    pub fn length(&self) -> f64 {
+        self.kind.length()
+    }
+
+    /// Checks the kind's parameters, then v0 and x0.
+    pub fn validate(&self, index: usize) -> Result<(), PhysicsError> {
+        self.kind.validate(index)?;
+        let param = |field| Param::Vehicle { index, field };
+        non_negative(param("v0"), self.v0)?;
+        if !(self.x0.is_finite() && self.x0.abs() < 1e9) {
+            return Err(out_of_range(param("x0"), self.x0, "finite, |x0| < 1e9"));
+        }
+        Ok(())
+    }
+}
