@@ -23,8 +23,8 @@ use super::state_machine::FmiState;
 use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
 use super::variables::{Causality, VarType, Vr};
-use vbi_physics::{AccelerationInput, Simulation};
 use std::path::PathBuf;
+use vbi_physics::{AccelerationInput, Simulation};
 
 /// Relative tolerance on the communication point in `fmi2DoStep`.
 pub const TIME_TOLERANCE: f64 = 1e-9;

@@ -12,9 +12,7 @@
 use std::fmt::Write as _;
 
 use vbi_validation::cases::PaperCase;
-use vbi_validation::study::{
-    channels, relative_differences, run_fe, run_semi, Series,
-};
+use vbi_validation::study::{channels, relative_differences, run_fe, run_semi, Series};
 
 fn write_series(path: &str, case: PaperCase, s: &Series) -> std::io::Result<()> {
     let mut text = String::from("time");

@@ -7,8 +7,8 @@
 //! Cases: ex1-1, ex1-2, ex2-1, ex2-2, ex2-3 (the contract's section "validation cases").
 use std::io::Write;
 
-use vbi_validation::cases::{channels, PaperCase, CHANNELS};
 use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath};
+use vbi_validation::cases::{channels, PaperCase, CHANNELS};
 
 fn main() {
     if let Err(message) = run() {

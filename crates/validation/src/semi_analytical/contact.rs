@@ -12,10 +12,10 @@
 //! offsets `o_i`, `o_ix` are zero in the paper; with the contract's `contact.continuous` they
 //! take up the jump of the road displacement when a wheel crosses a deck end, so that the
 //! spring forces stay continuous.
-use vbi_physics::mesh::Mesh;
-use vbi_physics::roughness::RoadProfile;
 use super::bridge::DeckPoint;
 use super::vehicle::{Vec7, WHEEL_U, WHEEL_V};
+use vbi_physics::mesh::Mesh;
+use vbi_physics::roughness::RoadProfile;
 
 /// The four contact forces, front wheel first.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
