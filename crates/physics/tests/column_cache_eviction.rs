@@ -42,7 +42,7 @@ fn evicting_column_cache_matches_the_monolithic_path() {
     let x0 = -110.0;
     let config = two_vehicles(x0);
     let deck = config.bridge.deck_length();
-    let rear = config.vehicles[1].wheel_base();
+    let rear = config.vehicles[1].length();
     // Until the second vehicle's rear axle has left the deck (30 m/s, a0 = 0), plus 0.1 s.
     let steps = (((deck + rear - x0) / config.vehicles[1].v0 + 0.1) / 1e-3).round() as usize;
     let (low_rank, a) = run(config.clone(), steps);

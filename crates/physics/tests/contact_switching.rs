@@ -19,8 +19,8 @@ const DT: f64 = 1e-5;
 
 /// The paper's vehicle at 30 m/s, front axle at `x0`; returns (K, Kx) of its front wheel.
 fn vehicle(config: &mut SimulationConfig, x0: f64) -> (f64, f64) {
-    let v = &mut config.vehicles[0];
-    v.x0 = x0;
+    config.vehicles[0].x0 = x0;
+    let v = config.vehicles[0].two_axle_mut();
     (v.contact_k1, v.contact_kx1)
 }
 
@@ -40,10 +40,10 @@ fn cross(continuous: bool) -> ([f64; 4], [f64; 2], (f64, f64)) {
     let mut sim = Simulation::new(config).unwrap();
     let input = [AccelerationInput::held(-5.0)];
     loop {
-        let (v, end) = (sim.vehicle(0), sim.deck(deck));
+        let (v, end) = (sim.vehicle(0).two_axle(), sim.deck(deck));
         let before = [v.r1, v.r1x, end.w.d, end.u.d];
         sim.step(DT, &input).unwrap();
-        let after = sim.vehicle(0);
+        let after = sim.vehicle(0).two_axle();
         if after.motion.d > deck {
             return (before, [after.r1, after.r1x], stiffness);
         }

@@ -42,11 +42,11 @@ struct QuarterCar {
 /// Makes the paper's vehicle an exact pair of undamped quarter cars (see the module doc) at
 /// speed `v0` from `x0`; returns the front one.
 fn quarter_car_vehicle(config: &mut SimulationConfig, x0: f64, v0: f64) -> QuarterCar {
-    let v = &mut config.vehicles[0];
+    (config.vehicles[0].x0, config.vehicles[0].v0) = (x0, v0);
+    let v = config.vehicles[0].two_axle_mut();
     v.inertia = v.m3 * v.d1 * v.d2;
     v.hc = 0.0;
     (v.c1, v.c2) = (0.0, 0.0);
-    (v.x0, v.v0) = (x0, v0);
     QuarterCar {
         unsprung: v.m1,
         sprung: v.m3 * v.d2 / v.wheel_base(),
@@ -114,9 +114,9 @@ fn wheel_force_peak_over_a_half_sine_bump_matches_the_quarter_car() {
         ..SimulationConfig::paper_example2()
     };
     let car = quarter_car_vehicle(&mut config, x0, v0);
-    let wheel_base = config.vehicles[0].wheel_base();
+    let wheel_base = config.vehicles[0].length();
     let mut sim = Simulation::new(config).unwrap();
-    let r_static = sim.vehicle(0).r1;
+    let r_static = sim.vehicle(0).two_axle().r1;
     let t_bump = (bump_start - x0) / v0;
     // Until just before the rear wheel reaches the bump.
     let t_end = t_bump + 0.9 * wheel_base / v0;
@@ -126,7 +126,7 @@ fn wheel_force_peak_over_a_half_sine_bump_matches_the_quarter_car() {
     while sim.time() < t_end {
         sim.step(DT, &input).unwrap();
         let t = sim.time() - t_bump;
-        let fe = sim.vehicle(0).r1 - r_static;
+        let fe = sim.vehicle(0).two_axle().r1 - r_static;
         let cf = if t > 0.0 { exact(t) } else { 0.0 };
         (fe_max, fe_min) = (fe_max.max(fe), fe_min.min(fe));
         (cf_max, cf_min) = (cf_max.max(cf), cf_min.min(cf));

@@ -229,7 +229,7 @@ fn resolve(stem: &str, text: &str) -> Result<Resolved, ScenarioError> {
 
 /// Distance from the front axle back to the rearmost axle (m): D1 + D2 of the paper's vehicle.
 fn rear_offset(config: &SimulationConfig) -> f64 {
-    config.vehicles[0].wheel_base()
+    config.vehicles[0].length()
 }
 
 /// Sets the FMU variable `name` on the configuration. The names are the FMU's; the ones the
@@ -356,7 +356,7 @@ fn time_to_travel(phases: &[Phase], v0: f64, distance: f64) -> f64 {
 
 /// The contract's vehicle outputs ([`CHANNELS`] order), then `w`, `u` of each deck sensor.
 pub fn channels(sim: &Simulation, sensors: &[f64]) -> Vec<f64> {
-    let v = sim.vehicle(0);
+    let v = sim.vehicle(0).two_axle();
     let mut out = vec![
         v.motion.d, v.motion.v, v.v3.d, v.phi.d, v.v1.d, v.v2.d, v.u3.d, v.u1.d, v.u2.d, v.r1,
         v.r2, v.r1x, v.r2x,

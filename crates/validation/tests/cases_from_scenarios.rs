@@ -64,7 +64,7 @@ fn end_time_is_when_the_rear_axle_leaves_the_deck_plus_half_a_second() {
     for case in PaperCase::ALL {
         let config = case.config();
         let v = &config.vehicles[0];
-        let target = config.bridge.deck_length() + v.wheel_base();
+        let target = config.bridge.deck_length() + v.length();
         let (mut t, mut x, mut speed) = (0.0_f64, v.x0, v.v0);
         let h = 1e-6;
         let leave = loop {

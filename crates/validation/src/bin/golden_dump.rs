@@ -30,7 +30,10 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use vbi_physics::mesh::{BeamSupports, Mesh};
-use vbi_physics::{AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleVehicleConfig};
+use vbi_physics::{
+    AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleParams, VehicleConfig,
+    VehicleKind,
+};
 use vbi_validation::cases::{channels, PaperCase, CHANNELS};
 use vbi_validation::study as validation;
 
@@ -52,8 +55,8 @@ fn omega(n: f64) -> f64 {
 /// The paper's vehicle (D1 = D2 = 7 m) reduced to two constant forces: wheel masses 1 kg,
 /// body 2e4 kg, I = 1e5 kg m2, all suspension springs 1 N/m, no suspension damping,
 /// contact springs as the paper's (3.85e10 N/m); v0 = speed, x0 = 0 (front axle entering).
-fn force_vehicle(speed: f64) -> TwoAxleVehicleConfig {
-    TwoAxleVehicleConfig {
+fn force_vehicle(speed: f64) -> VehicleConfig {
+    let params = TwoAxleParams {
         m1: 1.0,
         m2: 1.0,
         m3: 2e4,
@@ -66,8 +69,12 @@ fn force_vehicle(speed: f64) -> TwoAxleVehicleConfig {
         c2: 0.0,
         cx1: 0.0,
         cx2: 0.0,
+        ..TwoAxleParams::paper()
+    };
+    VehicleConfig {
+        kind: VehicleKind::TwoAxle(params),
+        x0: 0.0,
         v0: speed,
-        ..TwoAxleVehicleConfig::paper()
     }
 }
 
@@ -149,7 +156,7 @@ fn fryba_run(run: &FrybaRun, out: &Path) -> String {
         4,
         "fryba_summary.csv has four static-force columns"
     );
-    let d = vehicle.wheel_base();
+    let d = vehicle.length();
     // duration: both forces across the beam, then one period of mode 1 of free vibration
     let end = (LENGTH + d) / speed + 2.0 * std::f64::consts::PI / omega(1.0);
     let steps = (end / run.dt).round() as usize;

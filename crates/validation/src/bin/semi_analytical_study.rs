@@ -22,7 +22,7 @@ fn main() {
             dt,
             ..SemiAnalyticalConfig::paper_example2()
         };
-        c.vehicle.v0 = v0;
+        c.v0 = v0;
         c
     };
     // a0 held over each step, switched at the step whose midpoint passes the switch time.
