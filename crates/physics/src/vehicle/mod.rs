@@ -26,6 +26,7 @@
 //! 2. a variant of [`VehicleKind`] and its arm in each `match` of this file;
 //! 3. a test in `crates/physics/tests` against an independent solution.
 mod builder;
+pub mod sprung_mass;
 pub mod two_axle;
 mod view;
 
@@ -33,6 +34,7 @@ pub use builder::{
     Attachment, BodyNode, Channel, ChannelId, Direction, PointNode, Quantity, VehicleBuilder,
     VehicleModel, WheelContact,
 };
+pub use sprung_mass::SprungMassParams;
 pub use two_axle::{TwoAxleParams, TwoAxleResponse};
 pub use view::VehicleView;
 
@@ -44,6 +46,8 @@ use crate::error::{Param, PhysicsError};
 pub enum VehicleKind {
     /// The paper's two-axle, 7-DOF vehicle of Fig. 1 (the default).
     TwoAxle(TwoAxleParams),
+    /// A body on a vertical and a longitudinal spring-damper over one wheel.
+    SprungMass(SprungMassParams),
 }
 
 impl VehicleKind {
@@ -51,6 +55,7 @@ impl VehicleKind {
     pub fn name(&self) -> &'static str {
         match self {
             VehicleKind::TwoAxle(_) => two_axle::NAME,
+            VehicleKind::SprungMass(_) => sprung_mass::NAME,
         }
     }
 
@@ -58,6 +63,7 @@ impl VehicleKind {
     pub fn validate(&self, index: usize) -> Result<(), PhysicsError> {
         match self {
             VehicleKind::TwoAxle(p) => p.validate(index),
+            VehicleKind::SprungMass(p) => p.validate(index),
         }
     }
 
@@ -65,6 +71,7 @@ impl VehicleKind {
     pub fn assemble(&self) -> VehicleModel {
         match self {
             VehicleKind::TwoAxle(p) => p.assemble(),
+            VehicleKind::SprungMass(p) => p.assemble(),
         }
     }
 
@@ -72,6 +79,7 @@ impl VehicleKind {
     pub fn length(&self) -> f64 {
         match self {
             VehicleKind::TwoAxle(p) => p.wheel_base(),
+            VehicleKind::SprungMass(_) => 0.0,
         }
     }
 }
@@ -101,6 +109,7 @@ impl VehicleConfig {
     pub fn two_axle(&self) -> Option<&TwoAxleParams> {
         match &self.kind {
             VehicleKind::TwoAxle(p) => Some(p),
+            _ => None,
         }
     }
 
@@ -114,6 +123,7 @@ impl VehicleConfig {
     pub fn two_axle_mut(&mut self) -> &mut TwoAxleParams {
         match &mut self.kind {
             VehicleKind::TwoAxle(p) => p,
+            other => panic!("vehicle of kind {} is not two-axle", other.name()),
         }
     }
 
