@@ -19,11 +19,13 @@ use std::fmt::Write;
 /// instead of producing a wrong header.
 pub fn c_type(rust: &str) -> String {
     let t = rust.trim();
-    if let Some(inner) = t.strip_prefix("*const") {
-        return format!("const {}*", c_type(inner));
-    }
-    if let Some(inner) = t.strip_prefix("*mut") {
-        return format!("{}*", c_type(inner));
+    if let Some(pointee) = t.strip_prefix('*').map(str::trim_start) {
+        if let Some(inner) = pointee.strip_prefix("const ") {
+            return format!("const {}*", c_type(inner));
+        }
+        if let Some(inner) = pointee.strip_prefix("mut ") {
+            return format!("{}*", c_type(inner));
+        }
     }
     match t {
         "()" => "void".into(),
