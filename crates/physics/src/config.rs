@@ -149,9 +149,9 @@ impl SimulationConfig {
         count(Param::SpanCount, b.n_spans)?;
         count(Param::ElementsPerSpan, b.elements_per_span)?;
         count(Param::ElementsPerPier, b.elements_per_pier)?;
-        // An element costs about 3.6 kB (25 MB measured for 300 spans, 6,903 elements): the cap
-        // keeps an instance under about 1 GB instead of letting a mistyped count exhaust memory
-        // (an allocation failure aborts the importer's process; it cannot be reported).
+        // The cap keeps an instance's memory bounded (docs/reliability.md gives the memory per
+        // instance against bridge size) instead of letting a mistyped count exhaust memory (an
+        // allocation failure aborts the importer's process; it cannot be reported).
         let elements = b
             .n_spans
             .saturating_mul(b.elements_per_span)
