@@ -47,6 +47,7 @@ pub fn c_type(rust: &str) -> String {
 fn c_function_pointer(name: &str, rust: &str) -> Option<String> {
     let compact: String = rust.split_whitespace().collect::<Vec<_>>().join(" ");
     let compact = compact
+        .replace(" <", "<")
         .replace("< ", "<")
         .replace(" >", ">")
         .replace(" (", "(");
