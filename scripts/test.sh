@@ -5,7 +5,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup_venv.sh
 bash scripts/install_system_deps.sh  # libtbb12 (+ unzip) for ecospy, the cross toolchain; only when missing
 echo "== cargo fmt --check"
-cargo fmt --check
+cargo fmt --all --check
 cargo fmt --check --manifest-path fuzz/Cargo.toml
 echo "== cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
