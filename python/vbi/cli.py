@@ -544,8 +544,9 @@ def build_parser() -> argparse.ArgumentParser:
         "figures", parents=[common], formatter_class=Formatter,
         help="the paper's Figs. 5 and 7: FE scheme (FMU) vs semi-theoretical (Rust core)",
         description="Runs the five paper cases through the FMU and overlays them on the "
-                    "semi-theoretical scheme's CSVs that `cargo build --release --bin "
-                    "validation_study && target/release/validation_study --out-dir "
+                    "semi-theoretical scheme's CSVs that `cargo build --release -p "
+                    "vbi-validation --bin validation_study && "
+                    "target/release/validation_study --out-dir "
                     "out/validation` writes. Prints, and writes into --doc, max_t |FE - semi| / "
                     "max_t |semi| per curve.")
     p.add_argument("--semi-dir", default="out/validation",

@@ -162,7 +162,7 @@ def paper_figures(model: Model, semi_dir: Path, figures: Path, semi_dt: float = 
     missing = semi_files_missing(semi_dir)
     if missing:
         raise UserError(f"--semi-dir {semi_dir}: {', '.join(m + '_semi.csv' for m in missing)} "
-                        "missing; make them with cargo build --release --bin validation_study "
+                        "missing; make them with cargo build --release -p vbi-validation --bin validation_study "
                         f"&& target/release/validation_study --out-dir {semi_dir}")
     rows, paths = [], []
     for ex in CASES:

@@ -22,7 +22,7 @@ TOL = 1e-9
 
 @pytest.fixture(scope="module")
 def vbi_run() -> str:
-    subprocess.run(["cargo", "build", "--release", "--bin", "vbi_run"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--release", "-p", "vbi-validation", "--bin", "vbi_run"], cwd=ROOT, check=True)
     meta = json.loads(subprocess.run(["cargo", "metadata", "--format-version", "1", "--no-deps"],
                                      cwd=ROOT, check=True, stdout=subprocess.PIPE).stdout)
     return str(ROOT / meta["target_directory"] / "release" / "vbi_run")

@@ -34,7 +34,7 @@ import pytest
 
 from conftest import ROOT
 
-import vbi.fmu  # noqa: E402  (conftest put scripts/ on sys.path)
+import vbi.fmu  # noqa: E402
 import vbi.scenario  # noqa: E402
 
 C_DIR = ROOT / "tests" / "c"

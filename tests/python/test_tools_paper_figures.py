@@ -15,7 +15,7 @@ from vbi import figures
 
 @pytest.fixture(scope="module")
 def semi_dir(tmp_path_factory):
-    subprocess.run(["cargo", "build", "--release", "--bin", "validation_study"], cwd=ROOT,
+    subprocess.run(["cargo", "build", "--release", "-p", "vbi-validation", "--bin", "validation_study"], cwd=ROOT,
                    check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     if not target.is_absolute():
