@@ -1,6 +1,9 @@
 //! The committed C header tests/c/fmi2_abi.h must be exactly what the generator writes from
 //! the crate's declarations (regenerate with
 //! `cargo run --bin gen_c_header -- tests/c/fmi2_abi.h`).
+mod fmi_support;
+
+use fmi_support::standard::{STANDARD, WITHOUT_INSTANCE};
 use vehicle_bridge::fmi2::c_header::header;
 use vehicle_bridge::fmi2::exports::EXPORTS;
 
@@ -16,50 +19,25 @@ fn committed_c_header_is_up_to_date() {
 
 /// Every function of the FMI 2.0 Co-Simulation interface (fmi2Functions.h: the common
 /// functions and the Co-Simulation ones) is exported and declared in the header, and nothing
-/// else is. The list is the standard's, written here independently of the crate.
+/// else is. The list is the standard's (tests/fmi_support/standard.rs, written from FMI 2.0.4
+/// independently of the crate).
 #[test]
 fn header_declares_every_fmi2_co_simulation_function() {
-    let standard = [
-        "fmi2GetTypesPlatform",
-        "fmi2GetVersion",
-        "fmi2SetDebugLogging",
-        "fmi2Instantiate",
-        "fmi2FreeInstance",
-        "fmi2SetupExperiment",
-        "fmi2EnterInitializationMode",
-        "fmi2ExitInitializationMode",
-        "fmi2Terminate",
-        "fmi2Reset",
-        "fmi2GetReal",
-        "fmi2GetInteger",
-        "fmi2GetBoolean",
-        "fmi2GetString",
-        "fmi2SetReal",
-        "fmi2SetInteger",
-        "fmi2SetBoolean",
-        "fmi2SetString",
-        "fmi2GetFMUstate",
-        "fmi2SetFMUstate",
-        "fmi2FreeFMUstate",
-        "fmi2SerializedFMUstateSize",
-        "fmi2SerializeFMUstate",
-        "fmi2DeSerializeFMUstate",
-        "fmi2GetDirectionalDerivative",
-        "fmi2SetRealInputDerivatives",
-        "fmi2GetRealOutputDerivatives",
-        "fmi2DoStep",
-        "fmi2CancelStep",
-        "fmi2GetStatus",
-        "fmi2GetRealStatus",
-        "fmi2GetIntegerStatus",
-        "fmi2GetBooleanStatus",
-        "fmi2GetStringStatus",
-    ];
+    let standard: Vec<&str> = WITHOUT_INSTANCE
+        .iter()
+        .copied()
+        .chain(STANDARD.iter().map(|(name, _)| *name))
+        .collect();
     let mut exported: Vec<&str> = EXPORTS.iter().map(|e| e.name).collect();
     exported.sort_unstable();
-    let mut expected = standard.to_vec();
+    let mut expected = standard.clone();
     expected.sort_unstable();
     assert_eq!(exported, expected);
+    assert_eq!(
+        expected.len(),
+        34,
+        "fmi2Functions.h declares 34 functions for Co-Simulation"
+    );
     let text = header();
     for name in standard {
         assert!(text.contains(&format!("{name}TYPE {name};")), "{name}");

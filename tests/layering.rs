@@ -3,7 +3,8 @@
 //! - `vbi-physics` depends on numerical crates only (faer, nalgebra): a `use` of the FMU layer
 //!   inside it does not compile (its doc test `compile_fail` shows it);
 //! - no product crate (`vbi-physics`, `vehicle_bridge`) has `vbi-validation` among its normal
-//!   dependencies (only this crate's tests and benches use it);
+//!   dependencies (only this crate's tests and benches use it; vbi-validation depends on this
+//!   crate for the variable table, and no unit test in `src/` uses it, so the cycle is harmless);
 //! - `unsafe` appears only in the FMI adapter (`src/fmi2/`); the physics, validation and model
 //!   code forbid it at their roots.
 use std::path::Path;
@@ -61,4 +62,32 @@ fn unsafe_code_is_forbidden_outside_the_fmi_adapter() {
             "{root} does not forbid unsafe code"
         );
     }
+}
+
+/// vbi-validation depends on this crate (the variable table names a core run's columns) and
+/// this crate's tests on vbi-validation: a dev-dependency cycle that cargo allows and that is
+/// harmless as long as no unit test inside `src/` uses vbi-validation (such a test would see
+/// two copies of this crate, one built for the test and one linked by vbi-validation).
+#[test]
+fn no_unit_test_in_src_uses_the_validation_crate() {
+    fn visit(dir: &Path, offenders: &mut Vec<String>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                visit(&path, offenders);
+            } else if path.extension().is_some_and(|e| e == "rs")
+                && std::fs::read_to_string(&path)
+                    .unwrap()
+                    .contains("vbi_validation")
+            {
+                offenders.push(path.display().to_string());
+            }
+        }
+    }
+    let mut offenders = Vec::new();
+    visit(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
+        &mut offenders,
+    );
+    assert!(offenders.is_empty(), "{offenders:?}");
 }

@@ -55,6 +55,12 @@ pub const STANDARD: &[(&str, &str)] = &[
     ("fmi2GetStringStatus", "--xx-"),
 ];
 
+/// The functions of the FMI 2.0 Co-Simulation interface that take no instance (callable before
+/// any): with [`STANDARD`], every function of fmi2Functions.h (the common functions and the
+/// Co-Simulation ones).
+pub const WITHOUT_INSTANCE: &[&str] =
+    &["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate"];
+
 /// The FMU's documented deviations from `STANDARD` (all: allowed where the standard is
 /// silent or forbids), see the comments on `READABLE` and the module doc of
 /// `src/fmi2/state_machine.rs`.

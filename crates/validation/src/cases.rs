@@ -10,7 +10,6 @@
 use std::sync::OnceLock;
 
 use vbi_physics::config::{BridgeConfig, SimulationConfig};
-use vbi_physics::coupled::Simulation;
 
 use crate::scenario::{Scenario, ScenarioError, Segment, Stop};
 
@@ -35,23 +34,6 @@ pub const DEFAULT_SENSORS: [f64; 4] = [20.0, 60.0, 100.0, 120.0];
 /// Events within this time of a phase end count as at it (s): a step grid that lands on a
 /// switch time switches there.
 const EPS_T: f64 = 1e-9;
-
-/// The names of the vehicle channels returned by [`channels`], in order (FMU names).
-pub const CHANNELS: [&str; 13] = [
-    "vehicle.x",
-    "vehicle.v",
-    "vehicle.v3",
-    "vehicle.phi",
-    "vehicle.v1",
-    "vehicle.v2",
-    "vehicle.u3",
-    "vehicle.u1",
-    "vehicle.u2",
-    "contact.R1",
-    "contact.R2",
-    "contact.R1x",
-    "contact.R2x",
-];
 
 /// One phase of a resolved a0 schedule: a0 held from `start` until `end` (s; infinite for
 /// the last phase).
@@ -352,19 +334,4 @@ fn time_to_travel(phases: &[Phase], v0: f64, distance: f64) -> f64 {
         v += p.a0 * h;
     }
     f64::INFINITY
-}
-
-/// The contract's vehicle outputs ([`CHANNELS`] order), then `w`, `u` of each deck sensor.
-pub fn channels(sim: &Simulation, sensors: &[f64]) -> Vec<f64> {
-    let v = sim.vehicle(0).two_axle();
-    let mut out = vec![
-        v.motion.d, v.motion.v, v.v3.d, v.phi.d, v.v1.d, v.v2.d, v.u3.d, v.u1.d, v.u2.d, v.r1,
-        v.r2, v.r1x, v.r2x,
-    ];
-    for &x in sensors {
-        let deck = sim.deck(x);
-        out.push(deck.w.d);
-        out.push(deck.u.d);
-    }
-    out
 }

@@ -1,6 +1,7 @@
 //! # vbi-validation — the independent checks of `vbi-physics`
 //!
-//! Not part of the FMU: no product crate depends on this one. It holds
+//! Not part of the FMU: no product crate depends on this one (it depends on the FMU crate for
+//! the variable table). It holds
 //!
 //! - [`cases`]: the paper's five validation cases (section 5), read from `scenarios/*.toml`
 //!   through [`scenario`] (the files the Python tools run too);
@@ -11,12 +12,15 @@
 //!   assembly: every validation path also checks the bridge against closed forms (the Fryba
 //!   series, the statics tests) and against `tests/python/reference_fe.py`, which assembles its
 //!   own matrices;
+//! - [`channels`]: the columns of a core run, the FMU's own outputs (the variable table read
+//!   through `vehicle_bridge::model::outputs`);
 //! - [`study`]: running a case with both schemes and comparing them channel by channel;
 //! - the binaries `validation_study` (docs/validation.md) and `vbi_run` (a case to CSV).
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod cases;
+pub mod channels;
 pub mod scenario;
 pub mod semi_analytical;
 pub mod study;

@@ -16,7 +16,7 @@
 //!    vehicle reduced to two constant forces (almost massless wheels, very soft suspension).
 //! 2. `physics_<case>.csv`: the five paper cases through `physics::cases` exactly as
 //!    src/bin/vbi_run.rs runs them (dt = interval = 1e-3 s, a0 = case.acceleration_at(t)),
-//!    channels = `cases::channels` (CHANNELS, then w and u of each sensor).
+//!    channels = `channels::Channels` (the FMU's outputs but the feedthrough `vehicle.a`).
 //! 3. `physics_semi_<case>.csv`: the same five cases through the semi-theoretical scheme,
 //!    `validation::run_semi(case, 20, 2e-5)`, the reference of tests/paper_validation.rs
 //!    (20 elements per span, dt = 2e-5 s, sampled every 1e-3 s by run_semi).
@@ -34,7 +34,8 @@ use vbi_physics::{
     AccelerationInput, Section, Simulation, SimulationConfig, TwoAxleParams, VehicleConfig,
     VehicleKind,
 };
-use vbi_validation::cases::{channels, PaperCase, CHANNELS};
+use vbi_validation::cases::PaperCase;
+use vbi_validation::channels::Channels;
 use vbi_validation::study as validation;
 
 // ---------------------------------------------------------------------------------------------
@@ -226,24 +227,22 @@ const EVERY: usize = 10;
 /// The FE scheme as src/bin/vbi_run.rs runs it with its defaults (--dt 1e-3 --interval 1e-3):
 /// config = case.config() (6 elements per span, dt 1e-3, v0 of the case), sensors =
 /// case.sensors(), n = round(case.end_time() / 1e-3) steps of 1e-3 s, a0 =
-/// case.acceleration_at(sim.time()) held over each step; row = time, cases::channels().
+/// case.acceleration_at(sim.time()) held over each step; row = time, channels::Channels.
 fn physics_case(case: PaperCase, out: &Path) {
     let dt = 1e-3;
     let mut config: SimulationConfig = case.config();
     config.dt = dt;
-    let sensors = case.sensors();
+    let channels = Channels::new(&case.sensors());
     let mut sim = Simulation::new(config).unwrap();
     let mut text = String::from("time");
-    for name in CHANNELS.iter().map(|c| c.to_string()).chain(
-        (1..=sensors.len()).flat_map(|k| [format!("sensor[{k}].w"), format!("sensor[{k}].u")]),
-    ) {
+    for name in channels.names() {
         text.push(',');
-        text.push_str(&name);
+        text.push_str(name);
     }
     text.push('\n');
     let row = |sim: &Simulation, text: &mut String| {
         text.push_str(&format!("{:?}", sim.time()));
-        for v in channels(sim, &sensors) {
+        for v in channels.sample(sim) {
             text.push_str(&format!(",{v:?}"));
         }
         text.push('\n');

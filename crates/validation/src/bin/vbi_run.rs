@@ -8,7 +8,8 @@
 use std::io::Write;
 
 use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath};
-use vbi_validation::cases::{channels, PaperCase, CHANNELS};
+use vbi_validation::cases::PaperCase;
+use vbi_validation::channels::Channels;
 
 fn main() {
     if let Err(message) = run() {
@@ -57,24 +58,19 @@ fn run() -> Result<(), String> {
     let mut config: SimulationConfig = case.config();
     config.dt = dt;
     config.solve_path = path;
-    let sensors = case.sensors();
     let mut sim = Simulation::new(config).map_err(|e| e.to_string())?;
+    let channels = Channels::new(&case.sensors());
     let mut text = String::from("time");
-    for name in CHANNELS
-        .iter()
-        .map(|c| c.to_string())
-        .chain(sensor_names(sensors.len()))
-    {
+    for name in channels.names() {
         text.push(',');
-        text.push_str(&name);
+        text.push_str(name);
     }
     text.push('\n');
     let t_end = case.end_time();
     let n = (t_end / interval).round() as usize;
     let row = |sim: &Simulation, text: &mut String| {
-        let values = channels(sim, &sensors);
         text.push_str(&format!("{:.17e}", sim.time()));
-        for v in values {
+        for v in channels.sample(sim) {
             text.push_str(&format!(",{v:.17e}"));
         }
         text.push('\n');
@@ -93,8 +89,4 @@ fn run() -> Result<(), String> {
             .map_err(|e| e.to_string())?,
     }
     Ok(())
-}
-
-fn sensor_names(n: usize) -> impl Iterator<Item = String> {
-    (1..=n).flat_map(|k| [format!("sensor[{k}].w"), format!("sensor[{k}].u")])
 }
