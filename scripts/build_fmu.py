@@ -31,7 +31,8 @@ Steps:
    and .cargo/config). The release profile has no debug info (Cargo.toml), on every target.
 2. The FMU archive, byte-for-byte reproducible (sorted entries, timestamps 1980-01-01 00:00,
    fixed permissions, ZIP_DEFLATED level 9):
-     modelDescription.xml               copy of modelDescription/modelDescription.xml
+     modelDescription.xml               modelDescription/modelDescription.xml + the list of
+                                        the packed binaries (VendorAnnotations)
      binaries/linux64/<id>.so           <target>/release/libvehicle_bridge.so
      binaries/win64/<id>.dll            <target>/cross/x86_64-pc-windows-gnu/release/vehicle_bridge.dll
      binaries/aarch64-linux/<id>.so     <target>/cross/aarch64-unknown-linux-gnu/release/libvehicle_bridge.so
@@ -59,6 +60,8 @@ ROOT = Path(__file__).resolve().parent.parent
 MODEL_DESCRIPTION = ROOT / "modelDescription" / "modelDescription.xml"
 RESOURCES = ROOT / "resources"
 LIB_NAME = "libvehicle_bridge.so"
+# The native build is linux64: the project's toolchain on an x86_64 Linux host.
+NATIVE_TRIPLE = "x86_64-unknown-linux-gnu"
 ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 FILE_MODE = 0o644
 EXEC_MODE = 0o755
@@ -92,8 +95,16 @@ class Platform:
     suffix: str            # of the library in the FMU: <modelIdentifier><suffix>
     triple: str | None     # None: the native build
     built_name: str        # the library's file name in cargo's output folder
+    os_name: str           # what the binary runs on, for the modelDescription's list
+    cpu: str
     linker: str | None = None
     packages: str = ""     # Debian packages with the linker and the target's C library
+    note: str = ""         # said in the modelDescription's platform list
+
+    @property
+    def target(self) -> str:
+        """The Rust target triple of the binary."""
+        return self.triple or NATIVE_TRIPLE
 
     def library(self, target: Path) -> Path:
         if self.triple is None:
@@ -117,11 +128,13 @@ class Platform:
 
 PLATFORMS = {
     p.folder: p for p in (
-        Platform("linux64", ".so", None, LIB_NAME),
-        Platform("win64", ".dll", "x86_64-pc-windows-gnu", "vehicle_bridge.dll",
-                 "x86_64-w64-mingw32-gcc", "gcc-mingw-w64-x86-64"),
-        Platform("aarch64-linux", ".so", "aarch64-unknown-linux-gnu", LIB_NAME,
-                 "aarch64-linux-gnu-gcc", "gcc-aarch64-linux-gnu, libc6-dev-arm64-cross"),
+        Platform("linux64", ".so", None, LIB_NAME, "Linux", "x86_64"),
+        Platform("win64", ".dll", "x86_64-pc-windows-gnu", "vehicle_bridge.dll", "Windows",
+                 "x86_64", "x86_64-w64-mingw32-gcc", "gcc-mingw-w64-x86-64",
+                 "imports Windows system DLLs only; the Rust standard library needs Windows 10 or later"),
+        Platform("aarch64-linux", ".so", "aarch64-unknown-linux-gnu", LIB_NAME, "Linux",
+                 "aarch64", "aarch64-linux-gnu-gcc", "gcc-aarch64-linux-gnu, libc6-dev-arm64-cross",
+                 "FMI 2.0 names no folder for 64-bit ARM Linux; aarch64-linux is the FMI 3.0 name"),
     )
 }
 
@@ -292,11 +305,37 @@ def resources_readme(info: md_variables.ModelInfo) -> str:
     return "\n".join(text) + "\n"
 
 
+def platforms_annotation(folders: list[str]) -> str:
+    """The `VendorAnnotations` element that lists the binaries packed into this FMU, one
+    `Platform` per binaries/<folder> (FMI 2.0 has no element of its own for this; a Tool
+    annotation holds one element of any content, here `Platforms`)."""
+    lines = ['  <VendorAnnotations>', '    <Tool name="VehicleBridge build_fmu.py">',
+             '      <Platforms>']
+    for folder in folders:
+        p = PLATFORMS[folder]
+        note = f' note="{html.escape(p.note)}"' if p.note else ""
+        lines.append(f'        <Platform folder="{folder}" os="{p.os_name}" cpu="{p.cpu}" '
+                     f'target="{p.target}"{note}/>')
+    lines += ['      </Platforms>', '    </Tool>', '  </VendorAnnotations>']
+    return "\n".join(lines) + "\n"
+
+
+def packed_model_description(folders: list[str]) -> bytes:
+    """modelDescription/modelDescription.xml with the platform list of the packed binaries
+    inserted where the FMI 2.0 schema puts VendorAnnotations (right before ModelVariables)."""
+    text = MODEL_DESCRIPTION.read_text(encoding="utf-8")
+    anchor = "  <ModelVariables>\n"
+    if text.count(anchor) != 1 or "<VendorAnnotations>" in text:
+        raise SystemExit(f"{MODEL_DESCRIPTION}: expected one '<ModelVariables>' line and no "
+                         "VendorAnnotations (the file is gen_model_description's)")
+    return text.replace(anchor, platforms_annotation(folders) + anchor).encode("utf-8")
+
+
 def archive_entries(info: md_variables.ModelInfo,
                     libraries: dict[Platform, Path]) -> dict[str, tuple[bytes, int]]:
     folders = [p.folder for p in libraries]
     entries: dict[str, tuple[bytes, int]] = {
-        "modelDescription.xml": (MODEL_DESCRIPTION.read_bytes(), FILE_MODE),
+        "modelDescription.xml": (packed_model_description(folders), FILE_MODE),
         "documentation/index.html": (documentation_html(info, folders).encode("utf-8"), FILE_MODE),
     }
     for p, library in libraries.items():

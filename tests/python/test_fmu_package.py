@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import zipfile
+import xml.etree.ElementTree as ET
 
 import pytest
 from fmpy.validation import validate_fmu
@@ -121,11 +122,33 @@ def test_archive_layout_and_fixed_metadata(fmu_path, model_description):
             assert i.compress_type == zipfile.ZIP_DEFLATED, i.filename
             mode = (i.external_attr >> 16) & 0o777
             assert mode == (0o755 if i.filename.endswith((".so", ".dll")) else 0o644), i.filename
-        assert zf.read("modelDescription.xml") == (
-            ROOT / "modelDescription" / "modelDescription.xml").read_bytes()
         doc = zf.read("documentation/index.html").decode("utf-8")
     for v in model_description.modelVariables:
         assert f"<td>{v.name}</td>" in doc, f"{v.name} missing from documentation/index.html"
+
+
+def test_model_description_lists_the_packed_binaries(fmu_path):
+    """The packed modelDescription.xml is the committed one plus one VendorAnnotations element
+    (before ModelVariables, where the FMI 2.0 schema puts it) whose Platform entries are exactly
+    the binaries/<folder> of the archive."""
+    committed = (ROOT / "modelDescription" / "modelDescription.xml").read_text(encoding="utf-8")
+    with zipfile.ZipFile(fmu_path) as zf:
+        packed = zf.read("modelDescription.xml").decode("utf-8")
+        folders = sorted({n.split("/")[1] for n in zf.namelist() if n.startswith("binaries/")})
+    start, end = packed.index("  <VendorAnnotations>"), packed.index("</VendorAnnotations>\n")
+    rest = packed[end + len("</VendorAnnotations>\n"):]
+    assert packed[:start] + rest == committed
+    assert rest.startswith("  <ModelVariables>")
+    root = ET.fromstring(packed)
+    tools = root.findall("VendorAnnotations/Tool")
+    assert len(tools) == 1 and len(list(tools[0])) == 1  # the schema allows one element per Tool
+    listed = tools[0].findall("Platforms/Platform")
+    assert sorted(p.get("folder") for p in listed) == folders
+    assert folders == ["aarch64-linux", "linux64", "win64"]  # the suite builds all three
+    by_folder = {p.get("folder"): p.attrib for p in listed}
+    assert by_folder["win64"]["target"] == "x86_64-pc-windows-gnu"
+    assert by_folder["aarch64-linux"]["cpu"] == "aarch64"
+    assert "FMI 3.0" in by_folder["aarch64-linux"]["note"]
 
 
 def test_build_is_reproducible(fmu_path, tmp_path):
