@@ -18,6 +18,12 @@
 //! "<function> is not allowed in state <state>"), the state after the call is compared with
 //! the standard's transition, and the instance is freed (fmi2FreeFMUstate of its FMU states,
 //! then fmi2FreeInstance).
+//!
+//! The same expectations (`expected`) are written to tests/c/call_matrix.txt, which the C
+//! driver (`fmu_driver matrix`, tests/c/fmu_matrix.c) runs against every shipped binary:
+//! linux64 natively, aarch64-linux under qemu-user, win64 under Wine
+//! (tests/python/test_cross_binaries.py). `committed_call_matrix_table_is_up_to_date` fails
+//! when the committed file differs from what this file renders.
 #![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
 mod fmi_support;
 
@@ -94,6 +100,47 @@ fn call(name: &str, f: &mut Fmu, ctx: &mut Ctx) -> fmi2Status {
     }
 }
 
+/// What one case must give, from the standard's table with the FMU's deviations
+/// (`fmu_allows`) and the outcome of an allowed call (`allowed_outcome`). Shared by
+/// `run_case` and by the table that the C driver runs on every shipped binary
+/// (tests/c/call_matrix.txt), so that both check the same expectations.
+struct Expected {
+    status: fmi2Status,
+    /// The state afterwards (None: fmi2FreeInstance, there is no instance left).
+    state: Option<Phase>,
+    /// Text that a message logged with fmi2Error must contain (None: no error is logged).
+    text: Option<String>,
+}
+
+fn expected(name: &str, state: Phase) -> Expected {
+    let (status, state, text) = if name == "fmi2FreeInstance" {
+        (fmi2Status::fmi2OK, None, None)
+    } else if !fmu_allows(name, state) {
+        (
+            fmi2Status::fmi2Error,
+            Some(Phase::Error),
+            Some(format!(
+                "{name} is not allowed in state {}",
+                state_name(state)
+            )),
+        )
+    } else {
+        match allowed_outcome(name, state) {
+            Allowed::Ok(next) => (fmi2Status::fmi2OK, Some(next.unwrap_or(state)), None),
+            Allowed::Fails(text) => (
+                fmi2Status::fmi2Error,
+                Some(Phase::Error),
+                Some(text.to_string()),
+            ),
+        }
+    };
+    Expected {
+        status,
+        state,
+        text,
+    }
+}
+
 /// Runs one case; returns a description of the mismatch, if any.
 fn run_case(name: &str, state: Phase) -> Option<String> {
     let mut f = Fmu::new("matrix");
@@ -117,29 +164,11 @@ fn run_case(name: &str, state: Phase) -> Option<String> {
     } else {
         f.errors()[errors_before..].to_vec()
     };
-    let allowed = fmu_allows(name, state);
-    let (want_status, want_state, want_text): (fmi2Status, Option<Phase>, Option<String>) =
-        if name == "fmi2FreeInstance" {
-            (fmi2Status::fmi2OK, None, None)
-        } else if !allowed {
-            (
-                fmi2Status::fmi2Error,
-                Some(Phase::Error),
-                Some(format!(
-                    "{name} is not allowed in state {}",
-                    state_name(state)
-                )),
-            )
-        } else {
-            match allowed_outcome(name, state) {
-                Allowed::Ok(next) => (fmi2Status::fmi2OK, Some(next.unwrap_or(state)), None),
-                Allowed::Fails(text) => (
-                    fmi2Status::fmi2Error,
-                    Some(Phase::Error),
-                    Some(text.to_string()),
-                ),
-            }
-        };
+    let Expected {
+        status: want_status,
+        state: want_state,
+        text: want_text,
+    } = expected(name, state);
     if status != want_status {
         problems.push(format!("status {status:?}, expected {want_status:?}"));
     }
@@ -198,6 +227,88 @@ fn deviations_are_the_documented_ones_only() {
     for (name, state, why) in DEVIATIONS {
         assert!(!standard_allows(name, *state), "{name} {state:?}: {why}");
     }
+}
+
+// ---- The same matrix on every shipped binary, through the C driver. ----
+
+/// Where the table for `fmu_driver matrix` (tests/c/fmu_driver.c, tests/c/fmu_matrix.c) is
+/// committed, and how to rewrite it.
+const TABLE_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/c/call_matrix.txt");
+const UPDATE_TABLE: &str = "UPDATE_CALL_MATRIX=1 cargo test --release --test fmi_call_matrix \
+                            committed_call_matrix_table_is_up_to_date";
+
+/// The variables that `call` and `call_with_fixed_arguments` pass; the C driver reads their
+/// value references from the table.
+const CALL_VARIABLES: &[&str] = &[
+    "a0",
+    "vehicle.x",
+    "vehicle.v0",
+    "bridge.nSpans",
+    "contact.continuous",
+    "road.profileFile",
+];
+
+/// The expectations of `every_function_in_every_reachable_state`, as text for the C driver:
+/// one line per case, in the same order, from `expected`.
+fn call_matrix_table() -> String {
+    let mut t = String::new();
+    t.push_str(
+        "# The FMI 2.0 Co-Simulation calling-sequence matrix that `fmu_driver matrix` (tests/c/)\n\
+         # runs on every shipped binary (tests/python/test_cross_binaries.py): the expectations\n\
+         # of tests/fmi_call_matrix.rs, written by it from the standard's table and the FMU's\n\
+         # deviations (tests/fmi_support/standard.rs: STANDARD, DEVIATIONS, fmu_allows,\n\
+         # allowed_outcome). Do not edit; regenerate with\n",
+    );
+    t.push_str(&format!("#   {UPDATE_TABLE}\n"));
+    t.push_str(
+        "#\n\
+         # vr NAME VALUE_REFERENCE       a variable that the calls pass\n\
+         # FUNCTION STATE ok             the call returns fmi2OK and logs no error\n\
+         # FUNCTION STATE error TEXT     the call returns fmi2Error and logs an error containing TEXT\n\
+         # (fmi2FreeInstance returns nothing: ok means it was called.)\n",
+    );
+    for name in CALL_VARIABLES {
+        t.push_str(&format!("vr {name} {}\n", vr(name)));
+    }
+    for (name, _) in STANDARD {
+        for state in STATES {
+            let e = expected(name, state);
+            let status = match e.status {
+                fmi2Status::fmi2OK => "ok",
+                fmi2Status::fmi2Error => "error",
+                other => panic!("{name}: no table word for {other:?}"),
+            };
+            t.push_str(&format!("{name} {} {status}", state_name(state)));
+            if let Some(text) = &e.text {
+                assert_eq!(
+                    e.status,
+                    fmi2Status::fmi2Error,
+                    "{name}: text without error"
+                );
+                t.push_str(&format!(" {text}"));
+            }
+            t.push('\n');
+        }
+    }
+    t
+}
+
+#[test]
+fn committed_call_matrix_table_is_up_to_date() {
+    let table = call_matrix_table();
+    let cases = table
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("vr "))
+        .count();
+    assert_eq!(cases, STANDARD.len() * STATES.len());
+    if std::env::var_os("UPDATE_CALL_MATRIX").is_some() {
+        std::fs::write(TABLE_PATH, &table).unwrap();
+    }
+    let committed = std::fs::read_to_string(TABLE_PATH).unwrap_or_default();
+    assert!(
+        committed == table,
+        "{TABLE_PATH} is stale: run `{UPDATE_TABLE}`"
+    );
 }
 
 // ---- The known master mistakes, as explicit sequences. ----

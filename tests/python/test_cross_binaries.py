@@ -13,7 +13,13 @@ win64 under Wine.
   differ from fmpy's by at most REL_TOL of its peak |value| over the run; the figures measured
   are printed (pytest -s) and in docs/validation.md. The native binary must agree bit for bit
   (the same library, the same calls: only the master differs).
-- The driver's call-sequence and bad-input checks (`fmu_driver check`) on every binary.
+- The driver's call-sequence and bad-input checks (`fmu_driver check`: the cases of
+  tests/fmi_bad_input.rs that the C API can express) on every binary.
+- The FMI 2.0 calling-sequence matrix (`fmu_driver matrix`, tests/c/fmu_matrix.c) on every
+  binary: every function that takes an instance, in every reachable state, against the table
+  tests/c/call_matrix.txt, which tests/fmi_call_matrix.rs writes from the standard's table
+  (tests/fmi_support/standard.rs) and checks to be up to date; so the expected outcomes have
+  one source, and the Rust matrix runs the same expectations on the native library.
 - Packaging: no debug info in any binary; the DLL imports only DLLs that Windows itself has
   (nothing of MinGW to ship); the Wine shim is not in the FMU.
 
@@ -38,6 +44,8 @@ import vbi.fmu  # noqa: E402
 import vbi.scenario  # noqa: E402
 
 C_DIR = ROOT / "tests" / "c"
+DRIVER_SOURCES = [C_DIR / "fmu_driver.c", C_DIR / "fmu_matrix.c"]
+CALL_MATRIX = C_DIR / "call_matrix.txt"  # written by tests/fmi_call_matrix.rs
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
 # Of each channel's peak |value|; see the module docstring.
 REL_TOL = 1e-9
@@ -116,7 +124,7 @@ def drivers(fmu_binaries) -> dict[str, Path]:
         d = fmu_binaries[folder].parent
         exe = d / ("fmu_driver.exe" if folder == "win64" else "fmu_driver")
         subprocess.run([cc, "-O2", "-std=c11", "-D_DEFAULT_SOURCE", "-Wall", "-Wextra", "-Werror",
-                        "-I", str(C_DIR), "-o", str(exe), str(C_DIR / "fmu_driver.c"), *ldflags],
+                        "-I", str(C_DIR), "-o", str(exe), *map(str, DRIVER_SOURCES), *ldflags],
                        check=True)
         if folder == "win64":
             subprocess.run([cc, "-O2", "-Wall", "-Werror", "-shared", "-o", str(d / f"{SHIM}.dll"),
@@ -229,15 +237,44 @@ def test_paper_case_on_every_binary(case, folder, fmpy_runs, drivers, fmu_binari
     assert not bad, f"{folder}, {case}: max |diff| / peak > {REL_TOL}: " + ", ".join(bad)
 
 
+def summary(stdout: str, unit: str) -> tuple[int, int]:
+    """(count, failures) from the driver's last line `N <unit>, M failure(s)`."""
+    lines = stdout.strip().splitlines()
+    words = lines[-1].split() if lines else []
+    if len(words) != 4 or words[1] != f"{unit}," or words[3] != "failure(s)":
+        pytest.fail(f"no 'N {unit}, M failure(s)' line at the end of:\n{stdout}")
+    return int(words[0]), int(words[2])
+
+
 @pytest.mark.parametrize("folder", list(PLATFORMS))
 def test_call_sequence_and_bad_input_on_every_binary(folder, drivers, fmu_binaries, wine_env,
-                                                     model_description):
+                                                     model_description, capsys):
     var = {v.name: v.valueReference for v in model_description.modelVariables}
     r = run_driver(folder, drivers, fmu_binaries, wine_env,
                    ["check", model_description.guid, str(var["vehicle.v3"]),
-                    str(var["sensor[2].w"])], timeout=300)
+                    str(var["sensor[2].w"]), *(f"{name}={vr}" for name, vr in var.items())],
+                   timeout=300)
     assert r.returncode == 0, f"{folder}:\n{r.stdout}\n{r.stderr}"
-    assert "0 failure(s)" in r.stdout
+    checks, failures = summary(r.stdout, "checks")
+    with capsys.disabled():
+        print(f"\n[cross] bad input   {folder:14s} {checks} checks, {failures} failure(s)")
+    assert failures == 0 and checks > 0, r.stdout
+
+
+@pytest.mark.parametrize("folder", list(PLATFORMS))
+def test_call_matrix_on_every_binary(folder, drivers, fmu_binaries, wine_env, model_description,
+                                     capsys):
+    table = [line for line in CALL_MATRIX.read_text().splitlines()
+             if line.strip() and not line.startswith(("#", "vr "))]
+    assert table, f"{CALL_MATRIX} has no cases"
+    r = run_driver(folder, drivers, fmu_binaries, wine_env,
+                   ["matrix", model_description.guid, str(CALL_MATRIX)], timeout=300)
+    assert r.returncode == 0, f"{folder}:\n{r.stdout}\n{r.stderr}"
+    cases, failures = summary(r.stdout, "cases")
+    with capsys.disabled():
+        print(f"\n[cross] call matrix {folder:14s} {cases} cases, {failures} failure(s)")
+    assert cases == len(table), f"{folder}: {cases} cases run, the table has {len(table)}"
+    assert failures == 0, r.stdout
 
 
 @pytest.mark.parametrize("folder", list(PLATFORMS))
