@@ -14,7 +14,13 @@
 #   wine64                              runs the win64 test driver (Wine 8.0 in bookworm)
 # Idempotent and quiet: apt-get runs only when something is missing (then it needs root, or
 # sudo, and Debian's package repositories). Prints nothing when all is there.
+#
+# Usage: bash scripts/install_system_deps.sh [--build]
+#   --build  only what building the three binaries needs (the Rust packages and the two
+#            linkers; scripts/main.sh), not the test runners and importer libraries
 set -euo pipefail
+BUILD_ONLY=0
+[ "${1:-}" = "--build" ] && BUILD_ONLY=1
 
 LDCONFIG="$(command -v ldconfig || echo /sbin/ldconfig)"
 
@@ -34,14 +40,19 @@ installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep '^install ok 
 version_of() { dpkg-query -W -f='${Version}' "$1" 2>/dev/null || true; }
 
 missing=()
-has_tbb || missing+=(libtbb12)
-command -v unzip >/dev/null 2>&1 || missing+=(unzip)
 for p in rustc-web cargo-web rust-web-src; do
     installed "$p" && [ "$(version_of "$p")" = "$RUST_WEB_VERSION" ] || missing+=("$p=$RUST_WEB_VERSION")
 done
-for p in gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross qemu-user-static wine64; do
+for p in gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross; do
     installed "$p" || missing+=("$p")
 done
+if [ "$BUILD_ONLY" -eq 0 ]; then
+    has_tbb || missing+=(libtbb12)
+    command -v unzip >/dev/null 2>&1 || missing+=(unzip)
+    for p in qemu-user-static wine64; do
+        installed "$p" || missing+=("$p")
+    done
+fi
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 echo "install_system_deps: installing ${missing[*]}"
@@ -72,7 +83,7 @@ if ! apt_install; then
         exit 1
     fi
 fi
-if ! has_tbb; then
+if [ "$BUILD_ONLY" -eq 0 ] && ! has_tbb; then
     echo "install_system_deps: libtbb.so.12 still not found after apt-get install libtbb12" >&2
     exit 1
 fi

@@ -33,8 +33,8 @@ cargo fmt --check --manifest-path fuzz/Cargo.toml
 phase "cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 cargo clippy --manifest-path fuzz/Cargo.toml --all-targets -- -D warnings
-phase "cargo test --release --workspace"
-cargo test --release --workspace
+phase "cargo test --profile ci --workspace"
+cargo test --profile ci --workspace  # the release code without LTO (Cargo.toml, profile.ci)
 phase "build the FMU for linux64, win64, aarch64-linux"
 python3 scripts/build_fmu.py --platforms all  # none may be missing
 phase "leak check of the shared library under valgrind"
