@@ -1,7 +1,8 @@
 /* fmu_matrix.c: `fmu_driver matrix LIBRARY GUID TABLE`, the FMI 2.0 Co-Simulation
  * calling-sequence matrix of tests/fmi_call_matrix.rs run against a shipped binary through the
- * C API (compiled together with tests/c/fmu_driver.c, which loads the library and calls
- * `matrix`).
+ * C API (fmu_driver.c loads the library and calls `matrix`; the functions and the logger are
+ * those of fmu_driver.h, whose record of the messages logged with fmi2Error is what each case
+ * compares).
  *
  * TABLE is tests/c/call_matrix.txt, written by tests/fmi_call_matrix.rs from the standard's
  * table (tests/fmi_support/standard.rs): the expected outcomes come from there only, this file
@@ -25,46 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2_abi.h"
-
-/* Every function of the matrix (the instance functions of tests/fmi_support/standard.rs). */
-#define FUNCTIONS(X)                                                                           \
-    X(fmi2Instantiate) X(fmi2FreeInstance) X(fmi2SetDebugLogging) X(fmi2SetupExperiment)       \
-    X(fmi2EnterInitializationMode) X(fmi2ExitInitializationMode) X(fmi2Terminate) X(fmi2Reset)  \
-    X(fmi2GetReal) X(fmi2GetInteger) X(fmi2GetBoolean) X(fmi2GetString) X(fmi2SetReal)         \
-    X(fmi2SetInteger) X(fmi2SetBoolean) X(fmi2SetString) X(fmi2GetFMUstate) X(fmi2SetFMUstate) \
-    X(fmi2FreeFMUstate) X(fmi2SerializedFMUstateSize) X(fmi2SerializeFMUstate)                 \
-    X(fmi2DeSerializeFMUstate) X(fmi2GetDirectionalDerivative) X(fmi2SetRealInputDerivatives)  \
-    X(fmi2GetRealOutputDerivatives) X(fmi2DoStep) X(fmi2CancelStep) X(fmi2GetStatus)           \
-    X(fmi2GetRealStatus) X(fmi2GetIntegerStatus) X(fmi2GetBooleanStatus) X(fmi2GetStringStatus)
-
-#define FIELD(name) name##TYPE *name;
-static struct { FUNCTIONS(FIELD) } fmi;
-#undef FIELD
-
-/* The messages logged with fmi2Error (or worse), one per line, and their number. */
-static char errors[16384];
-static size_t errors_len = 0;
-static int n_errors = 0;
-static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
-                   fmi2String category, fmi2String message, ...) {
-    (void)env, (void)name, (void)category;
-    if (status < fmi2Error) return;
-    n_errors++;
-    char line[1024];
-    va_list ap;
-    va_start(ap, message);
-    vsnprintf(line, sizeof line, message, ap);
-    va_end(ap);
-    size_t n = strlen(line);
-    if (errors_len + n + 2 <= sizeof errors) {
-        memcpy(errors + errors_len, line, n);
-        errors_len += n;
-        errors[errors_len++] = '\n';
-        errors[errors_len] = '\0';
-    }
-}
-static const fmi2CallbackFunctions callbacks = { logger, NULL, NULL, NULL, NULL };
+#include "fmu_driver.h"
 
 /* The variables named in the table's `vr` lines. */
 #define MAX_VARS 32
@@ -91,17 +53,17 @@ typedef struct {
 /* Drives a fresh instance into `to`, as `drive` does; NULL, or what went wrong. */
 static const char *drive(fmi2Component c, const char *to) {
     if (!strcmp(to, "instantiated")) return NULL;
-    if (fmi.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK) return "fmi2SetupExperiment failed";
-    if (fmi.fmi2EnterInitializationMode(c) != fmi2OK) return "fmi2EnterInitializationMode failed";
+    if (api.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK) return "fmi2SetupExperiment failed";
+    if (api.fmi2EnterInitializationMode(c) != fmi2OK) return "fmi2EnterInitializationMode failed";
     if (!strcmp(to, "initializationMode")) return NULL;
-    if (fmi.fmi2ExitInitializationMode(c) != fmi2OK) return "fmi2ExitInitializationMode failed";
-    if (fmi.fmi2DoStep(c, 0.0, 0.01, fmi2True) != fmi2OK) return "fmi2DoStep(0, 0.01) failed";
+    if (api.fmi2ExitInitializationMode(c) != fmi2OK) return "fmi2ExitInitializationMode failed";
+    if (api.fmi2DoStep(c, 0.0, 0.01, fmi2True) != fmi2OK) return "fmi2DoStep(0, 0.01) failed";
     if (!strcmp(to, "stepComplete")) return NULL;
     if (!strcmp(to, "terminated"))
-        return fmi.fmi2Terminate(c) == fmi2OK ? NULL : "fmi2Terminate failed";
+        return api.fmi2Terminate(c) == fmi2OK ? NULL : "fmi2Terminate failed";
     /* A wrong communication point: a master error that moves the slave to error. */
     if (!strcmp(to, "error"))
-        return fmi.fmi2DoStep(c, 5.0, 0.01, fmi2True) == fmi2Error ? NULL : "fmi2DoStep(5, 0.01) did not fail";
+        return api.fmi2DoStep(c, 5.0, 0.01, fmi2True) == fmi2Error ? NULL : "fmi2DoStep(5, 0.01) did not fail";
     return "unknown state";
 }
 
@@ -119,47 +81,47 @@ static int call(const char *name, Ctx *x, fmi2Status *st) {
     fmi2Status status = fmi2OK;
     size_t size = 0;
 #define IS(f) (!strcmp(name, #f))
-    if (IS(fmi2SetDebugLogging)) *st = fmi.fmi2SetDebugLogging(c, fmi2True, 0, NULL);
-    else if (IS(fmi2SetupExperiment)) *st = fmi.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-    else if (IS(fmi2EnterInitializationMode)) *st = fmi.fmi2EnterInitializationMode(c);
-    else if (IS(fmi2ExitInitializationMode)) *st = fmi.fmi2ExitInitializationMode(c);
-    else if (IS(fmi2Terminate)) *st = fmi.fmi2Terminate(c);
-    else if (IS(fmi2Reset)) *st = fmi.fmi2Reset(c);
-    else if (IS(fmi2GetReal)) *st = fmi.fmi2GetReal(c, reals, 3, r);
-    else if (IS(fmi2GetInteger)) *st = fmi.fmi2GetInteger(c, &n_spans, 1, &i);
-    else if (IS(fmi2GetBoolean)) *st = fmi.fmi2GetBoolean(c, &continuous, 1, &b);
-    else if (IS(fmi2GetString)) *st = fmi.fmi2GetString(c, &profile, 1, &s);
+    if (IS(fmi2SetDebugLogging)) *st = api.fmi2SetDebugLogging(c, fmi2True, 0, NULL);
+    else if (IS(fmi2SetupExperiment)) *st = api.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
+    else if (IS(fmi2EnterInitializationMode)) *st = api.fmi2EnterInitializationMode(c);
+    else if (IS(fmi2ExitInitializationMode)) *st = api.fmi2ExitInitializationMode(c);
+    else if (IS(fmi2Terminate)) *st = api.fmi2Terminate(c);
+    else if (IS(fmi2Reset)) *st = api.fmi2Reset(c);
+    else if (IS(fmi2GetReal)) *st = api.fmi2GetReal(c, reals, 3, r);
+    else if (IS(fmi2GetInteger)) *st = api.fmi2GetInteger(c, &n_spans, 1, &i);
+    else if (IS(fmi2GetBoolean)) *st = api.fmi2GetBoolean(c, &continuous, 1, &b);
+    else if (IS(fmi2GetString)) *st = api.fmi2GetString(c, &profile, 1, &s);
     /* Integer, Boolean and String variables are all fixed parameters (the values are the
      * defaults): settable before fmi2ExitInitializationMode only. */
-    else if (IS(fmi2SetInteger)) *st = fmi.fmi2SetInteger(c, &n_spans, 1, &three);
-    else if (IS(fmi2SetBoolean)) *st = fmi.fmi2SetBoolean(c, &continuous, 1, &yes);
-    else if (IS(fmi2SetString)) *st = fmi.fmi2SetString(c, &profile, 1, &empty);
-    else if (IS(fmi2GetDirectionalDerivative)) *st = fmi.fmi2GetDirectionalDerivative(c, &xv, 1, &a0, 1, &one, r);
-    else if (IS(fmi2SetRealInputDerivatives)) *st = fmi.fmi2SetRealInputDerivatives(c, &a0, 1, &order, &half);
-    else if (IS(fmi2GetRealOutputDerivatives)) *st = fmi.fmi2GetRealOutputDerivatives(c, &xv, 1, &order, r);
-    else if (IS(fmi2CancelStep)) *st = fmi.fmi2CancelStep(c);
-    else if (IS(fmi2GetStatus)) *st = fmi.fmi2GetStatus(c, fmi2DoStepStatus, &status);
-    else if (IS(fmi2GetRealStatus)) *st = fmi.fmi2GetRealStatus(c, fmi2LastSuccessfulTime, r);
-    else if (IS(fmi2GetIntegerStatus)) *st = fmi.fmi2GetIntegerStatus(c, fmi2LastSuccessfulTime, &i);
-    else if (IS(fmi2GetBooleanStatus)) *st = fmi.fmi2GetBooleanStatus(c, fmi2Terminated, &b);
-    else if (IS(fmi2GetStringStatus)) *st = fmi.fmi2GetStringStatus(c, fmi2PendingStatus, &s);
+    else if (IS(fmi2SetInteger)) *st = api.fmi2SetInteger(c, &n_spans, 1, &three);
+    else if (IS(fmi2SetBoolean)) *st = api.fmi2SetBoolean(c, &continuous, 1, &yes);
+    else if (IS(fmi2SetString)) *st = api.fmi2SetString(c, &profile, 1, &empty);
+    else if (IS(fmi2GetDirectionalDerivative)) *st = api.fmi2GetDirectionalDerivative(c, &xv, 1, &a0, 1, &one, r);
+    else if (IS(fmi2SetRealInputDerivatives)) *st = api.fmi2SetRealInputDerivatives(c, &a0, 1, &order, &half);
+    else if (IS(fmi2GetRealOutputDerivatives)) *st = api.fmi2GetRealOutputDerivatives(c, &xv, 1, &order, r);
+    else if (IS(fmi2CancelStep)) *st = api.fmi2CancelStep(c);
+    else if (IS(fmi2GetStatus)) *st = api.fmi2GetStatus(c, fmi2DoStepStatus, &status);
+    else if (IS(fmi2GetRealStatus)) *st = api.fmi2GetRealStatus(c, fmi2LastSuccessfulTime, r);
+    else if (IS(fmi2GetIntegerStatus)) *st = api.fmi2GetIntegerStatus(c, fmi2LastSuccessfulTime, &i);
+    else if (IS(fmi2GetBooleanStatus)) *st = api.fmi2GetBooleanStatus(c, fmi2Terminated, &b);
+    else if (IS(fmi2GetStringStatus)) *st = api.fmi2GetStringStatus(c, fmi2PendingStatus, &s);
     else if (IS(fmi2FreeInstance)) {
-        fmi.fmi2FreeInstance(c); /* returns nothing; its FMU states go with it */
+        api.fmi2FreeInstance(c); /* returns nothing; its FMU states go with it */
         x->c = NULL;
         *st = fmi2OK;
     }
-    else if (IS(fmi2SetReal)) *st = fmi.fmi2SetReal(c, &a0, 1, &minus_one);
-    else if (IS(fmi2GetFMUstate)) *st = fmi.fmi2GetFMUstate(c, &x->extra);
-    else if (IS(fmi2SetFMUstate)) *st = fmi.fmi2SetFMUstate(c, x->state);
-    else if (IS(fmi2FreeFMUstate)) *st = fmi.fmi2FreeFMUstate(c, &x->state);
-    else if (IS(fmi2SerializedFMUstateSize)) *st = fmi.fmi2SerializedFMUstateSize(c, x->state, &size);
+    else if (IS(fmi2SetReal)) *st = api.fmi2SetReal(c, &a0, 1, &minus_one);
+    else if (IS(fmi2GetFMUstate)) *st = api.fmi2GetFMUstate(c, &x->extra);
+    else if (IS(fmi2SetFMUstate)) *st = api.fmi2SetFMUstate(c, x->state);
+    else if (IS(fmi2FreeFMUstate)) *st = api.fmi2FreeFMUstate(c, &x->state);
+    else if (IS(fmi2SerializedFMUstateSize)) *st = api.fmi2SerializedFMUstateSize(c, x->state, &size);
     else if (IS(fmi2SerializeFMUstate)) {
         fmi2Byte *buf = malloc(x->n);
-        *st = fmi.fmi2SerializeFMUstate(c, x->state, buf, x->n);
+        *st = api.fmi2SerializeFMUstate(c, x->state, buf, x->n);
         free(buf);
     }
-    else if (IS(fmi2DeSerializeFMUstate)) *st = fmi.fmi2DeSerializeFMUstate(c, x->bytes, x->n, &x->extra);
-    else if (IS(fmi2DoStep)) *st = fmi.fmi2DoStep(c, 0.01, 0.01, fmi2True);
+    else if (IS(fmi2DeSerializeFMUstate)) *st = api.fmi2DeSerializeFMUstate(c, x->bytes, x->n, &x->extra);
+    else if (IS(fmi2DoStep)) *st = api.fmi2DoStep(c, 0.01, 0.01, fmi2True);
     else return 0;
 #undef IS
     return 1;
@@ -180,10 +142,10 @@ static void run_case(const char *guid, const char *name, const char *state, int 
                      const char *text, char *why, size_t cap) {
     why[0] = '\0';
     Ctx x = { NULL, NULL, NULL, NULL, 0 };
-    x.c = fmi.fmi2Instantiate("matrix", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
+    x.c = api.fmi2Instantiate("matrix", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
     if (!x.c) { problem(why, cap, "fmi2Instantiate returned NULL"); return; }
-    if (fmi.fmi2GetFMUstate(x.c, &x.state) != fmi2OK || fmi.fmi2SerializedFMUstateSize(x.c, x.state, &x.n) != fmi2OK ||
-        !(x.bytes = malloc(x.n)) || fmi.fmi2SerializeFMUstate(x.c, x.state, x.bytes, x.n) != fmi2OK)
+    if (api.fmi2GetFMUstate(x.c, &x.state) != fmi2OK || api.fmi2SerializedFMUstateSize(x.c, x.state, &x.n) != fmi2OK ||
+        !(x.bytes = malloc(x.n)) || api.fmi2SerializeFMUstate(x.c, x.state, x.bytes, x.n) != fmi2OK)
         problem(why, cap, "taking the FMU state after instantiation failed");
     const char *drove = why[0] ? NULL : drive(x.c, state);
     if (drove) problem(why, cap, "%s", drove);
@@ -209,25 +171,17 @@ static void run_case(const char *guid, const char *name, const char *state, int 
         fmi2FMUstate *states[2] = { &x.state, &x.extra };
         for (int k = 0; k < 2; k++) {
             if (!*states[k]) continue;
-            fmi2Status st = fmi.fmi2FreeFMUstate(x.c, states[k]);
+            fmi2Status st = api.fmi2FreeFMUstate(x.c, states[k]);
             if (st != fmi2OK || *states[k]) problem(why, cap, "fmi2FreeFMUstate afterwards: status %d", (int)st);
         }
-        fmi.fmi2FreeInstance(x.c);
+        api.fmi2FreeInstance(x.c);
     }
     free(x.bytes);
 }
 
-/* The matrix; `sym` looks a function of the loaded library up by name. */
-int matrix(void *(*sym)(const char *name), const char *guid, const char *table_path) {
-    int missing = 0;
-#define LOOKUP(name)                                                                   \
-    if (!(*(void **)&fmi.name = sym(#name))) {                                         \
-        fprintf(stderr, "fmu_matrix: the library does not export %s\n", #name);        \
-        missing++;                                                                     \
-    }
-    FUNCTIONS(LOOKUP)
-#undef LOOKUP
-    if (missing) return 2;
+/* The matrix. */
+int matrix(const char *guid, const char *table_path) {
+    quiet = 1; /* the refused calls log on purpose */
     FILE *table = fopen(table_path, "r");
     if (!table) { fprintf(stderr, "fmu_matrix: cannot open %s\n", table_path); return 2; }
     static char line[4096], why[8192];

@@ -1,8 +1,8 @@
 """Every binary that the FMU ships, run through the FMI 2.0 C API by one C driver
-(tests/c/fmu_driver.c, dlopen or LoadLibrary): linux64 natively, aarch64-linux under qemu-user,
+(tests/c/fmu_driver.c with fmu_checks.c and fmu_matrix.c, dlopen or LoadLibrary): linux64 natively, aarch64-linux under qemu-user,
 win64 under Wine.
 
-- The paper's five cases (scenarios/*.toml): the scenario runner (scripts/vbi/scenario.py)
+- The paper's five cases (scenarios/*.toml): the scenario runner (python/vbi/scenario.py)
   drives the native FMU through fmpy, and the exact sequence of calls it makes (start values,
   the a0 and the size of every communication step) is recorded and written as the driver's
   plan; the driver replays it on each binary and writes every output after every step. Numbers
@@ -44,7 +44,7 @@ import vbi.fmu  # noqa: E402
 import vbi.scenario  # noqa: E402
 
 C_DIR = ROOT / "tests" / "c"
-DRIVER_SOURCES = [C_DIR / "fmu_driver.c", C_DIR / "fmu_matrix.c"]
+DRIVER_SOURCES = [C_DIR / "fmu_driver.c", C_DIR / "fmu_checks.c", C_DIR / "fmu_matrix.c"]
 CALL_MATRIX = C_DIR / "call_matrix.txt"  # written by tests/fmi_call_matrix.rs
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
 # Of each channel's peak |value|; see the module docstring.
