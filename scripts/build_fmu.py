@@ -21,12 +21,15 @@ Why the cross builds use Debian's Rust and not the project's: rustup cannot add 
 standard library without the Rust distribution server, which this project's machines cannot
 reach. Debian's rustc-web ships x86_64's std only, but rust-web-src has the exactly matching
 std sources, so cargo rebuilds std for the target (`-Zbuild-std`; RUSTC_BOOTSTRAP=1 lets this
-stable compiler take the unstable flag). The cross builds get their own target directory
-(<target>/cross), so the two compilers never share a lock or an artifact.
+stable compiler take the unstable flag). Each cross build gets a target directory of its own
+(<target>/cross/<folder>), so no two builds share a lock or an artifact and all of them run at
+once: each has long single-threaded stretches (one codegen unit, thin LTO, the large faer
+crate), so on 2 cores the three together take little more than the slowest alone. Each
+build's output goes to <target>/build-logs/<folder>.log, printed when the build fails.
 
 Steps:
 
-1. `cargo build --release --lib` (unless --no-cargo), native and per cross target; the library
+1. `cargo build --release --lib` (unless --no-cargo), native and per cross target, all at once; the library
    is looked up in cargo's target directory (`cargo metadata`, which honours CARGO_TARGET_DIR
    and .cargo/config). The release profile has no debug info (Cargo.toml), on every target.
 2. The FMU archive, byte-for-byte reproducible (sorted entries, timestamps 1980-01-01 00:00,
@@ -34,8 +37,8 @@ Steps:
      modelDescription.xml               modelDescription/modelDescription.xml + the list of
                                         the packed binaries (VendorAnnotations)
      binaries/linux64/<id>.so           <target>/release/libvehicle_bridge.so
-     binaries/win64/<id>.dll            <target>/cross/x86_64-pc-windows-gnu/release/vehicle_bridge.dll
-     binaries/aarch64-linux/<id>.so     <target>/cross/aarch64-unknown-linux-gnu/release/libvehicle_bridge.so
+     binaries/win64/<id>.dll            <target>/cross/win64/x86_64-pc-windows-gnu/release/vehicle_bridge.dll
+     binaries/aarch64-linux/<id>.so     <target>/cross/aarch64-linux/aarch64-unknown-linux-gnu/release/libvehicle_bridge.so
      documentation/index.html           generated from modelDescription.xml
      resources/...                      copy of the repository's resources/, or a README.txt
    where <id> is the modelIdentifier of the <CoSimulation> element.
@@ -51,6 +54,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import zipfile
 from pathlib import Path
 
@@ -74,12 +78,6 @@ def cargo_target_dir() -> Path:
         cwd=ROOT, check=True, stdout=subprocess.PIPE, text=True,
     ).stdout
     return Path(json.loads(out)["target_directory"])
-
-
-def cargo_build() -> None:
-    cmd = ["cargo", "build", "--release", "--lib"]
-    print("build_fmu:", " ".join(cmd), flush=True)
-    subprocess.run(cmd, cwd=ROOT, check=True)
 
 
 # The cross toolchain: Debian's packages (scripts/install_system_deps.sh installs them).
@@ -109,7 +107,7 @@ class Platform:
     def library(self, target: Path) -> Path:
         if self.triple is None:
             return target / "release" / self.built_name
-        return target / "cross" / self.triple / "release" / self.built_name
+        return target / "cross" / self.folder / self.triple / "release" / self.built_name
 
     def missing(self) -> list[str]:
         """What this machine lacks to build the platform (empty: it can)."""
@@ -146,16 +144,42 @@ def cross_env(p: Platform, target: Path) -> dict[str, str]:
         env.pop(k, None)
     env["RUSTC"] = str(CROSS_RUSTC)
     env["RUSTC_BOOTSTRAP"] = "1"  # -Zbuild-std is unstable; see the module docstring
-    env["CARGO_TARGET_DIR"] = str(target / "cross")
+    env["CARGO_TARGET_DIR"] = str(target / "cross" / p.folder)
     env[f"CARGO_TARGET_{p.triple.upper().replace('-', '_')}_LINKER"] = p.linker
     return env
 
 
-def cross_build(p: Platform, target: Path) -> None:
-    cmd = [str(CROSS_CARGO), "build", "--release", "--lib", "--target", p.triple,
-           "-Zbuild-std=std,panic_unwind"]
-    print(f"build_fmu: [{p.folder}]", " ".join(cmd), flush=True)
-    subprocess.run(cmd, cwd=ROOT, check=True, env=cross_env(p, target))
+def build_command(p: Platform, target: Path) -> tuple[list[str], dict[str, str] | None]:
+    """The cargo command that builds the platform's library, and its environment."""
+    if p.triple is None:
+        return ["cargo", "build", "--release", "--lib"], None
+    return ([str(CROSS_CARGO), "build", "--release", "--lib", "--target", p.triple,
+             "-Zbuild-std=std,panic_unwind"], cross_env(p, target))
+
+
+def build(platforms: list[Platform], target: Path) -> None:
+    """Builds every platform's library at once (see the module docstring); exits with the log
+    of each build that failed."""
+    logs = target / "build-logs"
+    logs.mkdir(parents=True, exist_ok=True)
+    running = []
+    for p in platforms:
+        cmd, env = build_command(p, target)
+        log = logs / f"{p.folder}.log"
+        print(f"build_fmu: [{p.folder}]", " ".join(cmd), f"(log: {log})", flush=True)
+        with open(log, "wb") as f:
+            proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=f, stderr=subprocess.STDOUT)
+        running.append((p, proc, log, time.monotonic()))
+    failed = []
+    for p, proc, log, start in running:
+        rc = proc.wait()
+        print(f"build_fmu: [{p.folder}] {'done' if rc == 0 else f'FAILED (exit {rc})'} after "
+              f"{time.monotonic() - start:.0f} s", flush=True)
+        if rc != 0:
+            sys.stderr.write(log.read_text(errors="replace"))
+            failed.append(p.folder)
+    if failed:
+        raise SystemExit(f"build_fmu: the build of {', '.join(failed)} failed (log above)")
 
 
 def select_platforms(spec: str | None) -> tuple[list[Platform], list[str]]:
@@ -393,11 +417,7 @@ def main(argv: list[str]) -> int:
 
     target = cargo_target_dir()
     if not args.no_cargo:
-        for p in platforms:
-            if p.triple is None:
-                cargo_build()
-            else:
-                cross_build(p, target)
+        build(platforms, target)
     libraries = {p: p.library(target) for p in platforms}
     absent = [f"build_fmu: {lib} not found (did the {p.folder} build run?)"
               for p, lib in libraries.items() if not lib.is_file()]
