@@ -1,5 +1,5 @@
 //! The paper's validation cases (section 5, as fixed by the contract), read from the scenario
-//! files `scenarios/ex1_case1.toml` … `ex2_case3.toml` (the files `scripts/simulate.py` runs
+//! files `scenarios/ex1_case1.toml` … `ex2_case3.toml` (the files `vbi simulate` runs
 //! through the FMU, so the cases are defined once): bridge, vehicle speed and the a0 schedule,
 //! run from t = 0 (front wheel at x = 0) until the rear axle has left the deck, plus 0.5 s.
 //!

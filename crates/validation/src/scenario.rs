@@ -1,4 +1,4 @@
-//! Scenario files (`scenarios/*.toml`): the schema that `scripts/vbi/scenario.py` also reads,
+//! Scenario files (`scenarios/*.toml`): the schema that `python/vbi/scenario.py` also reads,
 //! parsed into plain data. A scenario sets FMU start values by variable name, an a0 schedule of
 //! segments, the output interval and when to stop:
 //!
@@ -18,7 +18,7 @@
 //! tail = 0.5
 //! ```
 //!
-//! Drive cycles (`[drive_cycle]`, a CSV table) are run by `scripts/simulate.py` only; this
+//! Drive cycles (`[drive_cycle]`, a CSV table) are run by `vbi simulate` only; this
 //! reader rejects them with a message saying so. Defaults are those of the Python reader:
 //! interval 1e-3 s, tail 0.5 s, max_time 120 s, `rear_off_deck` unless a `time` is given.
 use std::fmt;
@@ -110,7 +110,8 @@ impl Scenario {
         }
         if doc.contains_key("drive_cycle") {
             return Err(err(
-                "[drive_cycle] scenarios are run by scripts/simulate.py only".into(),
+                "[drive_cycle] scenarios are run by `vbi simulate` only (the Python package)"
+                    .into(),
             ));
         }
         let name = match doc.get("name") {

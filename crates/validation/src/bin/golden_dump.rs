@@ -14,8 +14,9 @@
 //!    (`peaks(alpha, elements, dt)`), i.e. a simply supported 40 m beam (Section::PAPER) built
 //!    with `Mesh::beam` + `Simulation::with_mesh`, crossed at constant speed by the paper's
 //!    vehicle reduced to two constant forces (almost massless wheels, very soft suspension).
-//! 2. `physics_<case>.csv`: the five paper cases through `physics::cases` exactly as
-//!    src/bin/vbi_run.rs runs them (dt = interval = 1e-3 s, a0 = case.acceleration_at(t)),
+//! 2. `physics_<case>.csv`: the five paper cases through `physics::cases` exactly as the
+//!    baseline's src/bin/vbi_run.rs ran them (a fixed h = dt = 1e-3 s; today's vbi_run steps
+//!    between the grid points k * 1e-3 s like an FMI master; a0 = case.acceleration_at(t)),
 //!    channels = `channels::Channels` (the FMU's outputs but the feedthrough `vehicle.a`).
 //! 3. `physics_semi_<case>.csv`: the same five cases through the semi-theoretical scheme,
 //!    `validation::run_semi(case, 20, 2e-5)`, the reference of tests/paper_validation.rs
@@ -224,7 +225,8 @@ fn case_file_name(case: PaperCase) -> &'static str {
 /// Every 10th sample (0, 10, 20, ...) plus the last one.
 const EVERY: usize = 10;
 
-/// The FE scheme as src/bin/vbi_run.rs runs it with its defaults (--dt 1e-3 --interval 1e-3):
+/// The FE scheme as the baseline's src/bin/vbi_run.rs ran it with its defaults (--dt 1e-3
+/// --interval 1e-3, a fixed h):
 /// config = case.config() (6 elements per span, dt 1e-3, v0 of the case), sensors =
 /// case.sensors(), n = round(case.end_time() / 1e-3) steps of 1e-3 s, a0 =
 /// case.acceleration_at(sim.time()) held over each step; row = time, channels::Channels.

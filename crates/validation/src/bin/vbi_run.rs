@@ -76,9 +76,14 @@ fn run() -> Result<(), String> {
         text.push('\n');
     };
     row(&sim, &mut text);
-    for _ in 0..n {
-        let a0 = case.acceleration_at(sim.time());
-        sim.step(interval, &[AccelerationInput::held(a0)])
+    // The communication points are k * interval and each step spans t_{k+1} - t_k, as an FMI
+    // master such as fmpy computes them: summing a fixed h would drift from the grid by
+    // round-off, and the comparison with the FMU (tests/python/test_against_rust_core.py)
+    // would measure that drift instead of the FMI layer.
+    for k in 0..n {
+        let (t, t_next) = (k as f64 * interval, (k + 1) as f64 * interval);
+        let a0 = case.acceleration_at(t);
+        sim.step(t_next - t, &[AccelerationInput::held(a0)])
             .map_err(|e| e.to_string())?;
         row(&sim, &mut text);
     }
