@@ -160,7 +160,7 @@ impl SimulationConfig {
             return Err(out_of_range(
                 Param::SpanCount,
                 b.n_spans as f64,
-                "small enough for at most 250000 elements: nSpans * elementsPerSpan + (nSpans + 1) * elementsPerPier",
+                "small enough for at most 250000 elements (spans * elements per span + (spans + 1) * elements per pier)",
             ));
         }
         positive(Param::SpanLength, b.span_length)?;

@@ -3,13 +3,17 @@
 //! through the FMU, so the cases are defined once): bridge, vehicle speed and the a0 schedule,
 //! run from t = 0 (front wheel at x = 0) until the rear axle has left the deck, plus 0.5 s.
 //!
-//! A scenario sets FMU start values; the ones it leaves unset keep the FMU's defaults, which
-//! for the bridge and the vehicle are [`SimulationConfig::paper_example2`] and for the sensors
-//! [`DEFAULT_SENSORS`]. The files are compiled in (`include_str!`), so editing one rebuilds
-//! this crate, and parsed once on first use.
+//! A scenario sets FMU start values; the ones it leaves unset keep the FMU's defaults (for the
+//! bridge and the vehicle [`SimulationConfig::paper_example2`], for the sensors
+//! [`default_sensors`]). The start values become a configuration through the FMU's own mapping
+//! (`vehicle_bridge::model::params::build_config`), not a copy of it. The files are compiled in
+//! (`include_str!`), so editing one rebuilds this crate, and parsed once on first use.
 use std::sync::OnceLock;
 
 use vbi_physics::config::{BridgeConfig, SimulationConfig};
+use vehicle_bridge::model::params::build_config;
+use vehicle_bridge::model::values::{Value, Values};
+use vehicle_bridge::model::variables::{self, Causality, VarType, Vr};
 
 use crate::scenario::{Scenario, ScenarioError, Segment, Stop};
 
@@ -28,8 +32,14 @@ pub enum PaperCase {
     Ex2Case3,
 }
 
-/// The FMU's default deck sensor positions `sensor[1..4].x` (m): the contract's defaults.
-pub const DEFAULT_SENSORS: [f64; 4] = [20.0, 60.0, 100.0, 120.0];
+/// The FMU's deck sensor positions `sensor[1..4].x`.
+const SENSORS: [Vr; 4] = [Vr::Sensor1X, Vr::Sensor2X, Vr::Sensor3X, Vr::Sensor4X];
+
+/// The FMU's default deck sensor positions (m): the start values of `sensor[1..4].x`.
+pub fn default_sensors() -> Vec<f64> {
+    let values = Values::defaults();
+    SENSORS.map(|vr| values.real(vr)).to_vec()
+}
 
 /// Events within this time of a phase end count as at it (s): a step grid that lands on a
 /// switch time switches there.
@@ -185,11 +195,7 @@ fn resolve(stem: &str, text: &str) -> Result<Resolved, ScenarioError> {
         source: stem.to_string(),
         message,
     };
-    let mut config = SimulationConfig::paper_example2();
-    let mut sensors = DEFAULT_SENSORS.to_vec();
-    for (name, value) in &scenario.parameters {
-        apply_parameter(&mut config, &mut sensors, name, *value).map_err(err)?;
-    }
+    let (config, sensors) = fmu_config(&scenario.parameters).map_err(err)?;
     let (x0, v0) = (config.vehicles[0].x0, config.vehicles[0].v0);
     let phases = phases(&scenario.segments, x0, v0).map_err(err)?;
     let end_time = match scenario.stop {
@@ -214,44 +220,30 @@ fn rear_offset(config: &SimulationConfig) -> f64 {
     config.vehicles[0].length()
 }
 
-/// Sets the FMU variable `name` on the configuration. The names are the FMU's; the ones the
-/// paper's cases need (bridge geometry and mesh, damping, the vehicle's start, the sensors)
-/// are known, any other is an error rather than silently ignored.
-fn apply_parameter(
-    config: &mut SimulationConfig,
-    sensors: &mut [f64],
-    name: &str,
-    value: f64,
-) -> Result<(), String> {
-    let count = |v: f64| -> Result<usize, String> {
-        if v.fract() == 0.0 && v >= 1.0 {
-            Ok(v as usize)
-        } else {
-            Err(format!("`{name}` must be a positive integer, not {v}"))
+/// The configuration and sensor positions that the FMU builds from these start values: each
+/// name is looked up in the FMU's variable table and the configuration is made by the FMU's own
+/// [`build_config`] (its checks and messages included), so a scenario means the same here as
+/// through the FMU. Only numeric parameters can be set (what the Rust scenario reader parses).
+fn fmu_config(parameters: &[(String, f64)]) -> Result<(SimulationConfig, Vec<f64>), String> {
+    let mut values = Values::defaults();
+    for (name, value) in parameters {
+        let variable =
+            variables::by_name(name).ok_or(format!("`{name}` is not a variable of the FMU"))?;
+        if variable.spec.causality != Causality::Parameter {
+            return Err(format!("`{name}` is not a parameter of the FMU"));
         }
-    };
-    let b = &mut config.bridge;
-    match name {
-        "bridge.nSpans" => b.n_spans = count(value)?,
-        "bridge.elementsPerSpan" => b.elements_per_span = count(value)?,
-        "bridge.elementsPerPier" => b.elements_per_pier = count(value)?,
-        "bridge.spanLength" => b.span_length = value,
-        "bridge.pierHeight" => b.pier_height = value,
-        "bridge.dampingRatio" => b.damping_ratio = value,
-        "solver.dt" => config.dt = value,
-        "vehicle.v0" => config.vehicles[0].v0 = value,
-        "vehicle.x0" => config.vehicles[0].x0 = value,
-        _ => {
-            let k = name
-                .strip_prefix("sensor[")
-                .and_then(|s| s.strip_suffix("].x"))
-                .and_then(|k| k.parse::<usize>().ok())
-                .filter(|k| (1..=sensors.len()).contains(k))
-                .ok_or(format!("parameter `{name}` is not read by the Rust cases"))?;
-            sensors[k - 1] = value;
-        }
+        let value = match variable.spec.ty {
+            VarType::Real => Value::Real(*value),
+            VarType::Integer if value.fract() == 0.0 && value.abs() <= f64::from(i32::MAX) => {
+                Value::Integer(*value as i32)
+            }
+            VarType::Integer => return Err(format!("`{name}` must be an integer, not {value}")),
+            other => return Err(format!("`{name}` is of type {other:?}, not a number")),
+        };
+        values.set(variable.vr, value);
     }
-    Ok(())
+    let config = build_config(&values, None).map_err(|e| e.to_string())?;
+    Ok((config, SENSORS.map(|vr| values.real(vr)).to_vec()))
 }
 
 /// Resolves the segments into phases. Within a segment the averaged motion is
@@ -334,4 +326,66 @@ fn time_to_travel(phases: &[Phase], v0: f64, distance: f64) -> f64 {
         v += p.a0 * h;
     }
     f64::INFINITY
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn set(pairs: &[(&str, f64)]) -> Result<(SimulationConfig, Vec<f64>), String> {
+        let owned: Vec<(String, f64)> = pairs.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+        fmu_config(&owned)
+    }
+
+    #[test]
+    fn no_start_values_give_the_fmu_defaults() {
+        let (config, sensors) = set(&[]).unwrap();
+        assert_eq!(config, SimulationConfig::paper_example2());
+        assert_eq!(sensors, vec![20.0, 60.0, 100.0, 120.0]);
+    }
+
+    #[test]
+    fn start_values_reach_the_configuration_as_through_the_fmu() {
+        let (config, sensors) = set(&[
+            ("bridge.nSpans", 4.0),
+            ("bridge.spanLength", 35.0),
+            ("vehicle.v0", 25.0),
+            ("sensor[4].x", 140.0),
+        ])
+        .unwrap();
+        assert_eq!(
+            (config.bridge.n_spans, config.bridge.span_length),
+            (4, 35.0)
+        );
+        assert_eq!(config.vehicles[0].v0, 25.0);
+        assert_eq!(sensors, vec![20.0, 60.0, 100.0, 140.0]);
+    }
+
+    #[test]
+    fn bad_start_values_get_the_fmus_messages() {
+        let cases: [(&[(&str, f64)], &str); 5] = [
+            (
+                &[("vehicle.vo", 40.0)],
+                "`vehicle.vo` is not a variable of the FMU",
+            ),
+            (
+                &[("vehicle.x", 4.0)],
+                "`vehicle.x` is not a parameter of the FMU",
+            ),
+            (
+                &[("bridge.nSpans", 2.5)],
+                "`bridge.nSpans` must be an integer, not 2.5",
+            ),
+            (&[("bridge.nSpans", 0.0)], "bridge.nSpans = 0"),
+            // a sensor beyond the 120 m deck: the FMU's own check
+            (&[("sensor[4].x", 130.0)], "sensor[4].x = 130"),
+        ];
+        for (pairs, needle) in cases {
+            let message = set(pairs).unwrap_err();
+            assert!(
+                message.contains(needle),
+                "{message:?} should contain {needle:?}"
+            );
+        }
+    }
 }

@@ -3,7 +3,7 @@
 //! against the paper's table written out here, and the schedule's closed-form switch and
 //! leave times against the averaged motion integrated independently in small steps.
 use vbi_physics::config::BridgeConfig;
-use vbi_validation::cases::{PaperCase, DEFAULT_SENSORS};
+use vbi_validation::cases::{default_sensors, PaperCase};
 use vbi_validation::scenario::{Scenario, Stop};
 
 /// Section 5 of the paper: (case, bridge, v0, a0, speed at which a0 returns to 0).
@@ -48,7 +48,7 @@ fn sensors_are_the_defaults_for_example2_and_the_files_for_example1() {
         PaperCase::Ex2Case2,
         PaperCase::Ex2Case3,
     ] {
-        assert_eq!(case.sensors(), DEFAULT_SENSORS.to_vec());
+        assert_eq!(case.sensors(), default_sensors());
     }
     for case in [PaperCase::Ex1Case1, PaperCase::Ex1Case2] {
         assert_eq!(case.sensors(), vec![20.0, 10.0, 30.0, 40.0]);
@@ -97,7 +97,7 @@ fn scenario_errors_name_the_file_and_the_problem() {
             "[parameters]\n\"vehicle.v0\" = \"fast\"\n[[segment]]\na0 = 0.0\n",
             "number",
         ),
-        ("[drive_cycle]\nfile = \"c.csv\"\n", "simulate.py"),
+        ("[drive_cycle]\nfile = \"c.csv\"\n", "`vbi simulate`"),
         ("name = 3\n[[segment]]\na0 = 0.0\n", "`name`"),
         ("[output]\ninterval = 1e-3\n", "[[segment]]"),
     ];
