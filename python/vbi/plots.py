@@ -29,6 +29,29 @@ def event_label(message: str) -> str:
     return message.split(";")[0][:30]
 
 
+def vehicle_panels(body, contact, t, series, lw) -> None:
+    """The body's v3, phi, u3 on the three axes `body`, and the filtered vertical and
+    longitudinal contact forces on the two axes `contact`; `series(name)` gives an output."""
+    for a, (name, title, label, color) in zip(body, (
+            ("vehicle.v3", "Body vertical displacement v3 (up +)", "v3 (mm)", "C3"),
+            ("vehicle.phi", "Body pitch phi (nose-up +)", "phi (mrad)", "C4"),
+            ("vehicle.u3", "Body surge u3, relative to the averaged motion (+X)", "u3 (mm)",
+             "C5"))):
+        a.plot(t, series(name) * 1e3, lw=lw, color=color)
+        a.set_title(title)
+        a.set_ylabel(label)
+    for a, names, title, sign, label in (
+            (contact[0], ("contact.R1", "contact.R2"), "Vertical contact forces",
+             "compression +", "R (kN)"),
+            (contact[1], ("contact.R1x", "contact.R2x"), "Longitudinal wheel forces on the road",
+             "+X", "Rx (kN)")):
+        for n in names:
+            a.plot(t, centred_average(t, series(n), FILTER) / 1e3, lw=lw, label=n)
+        a.set_title(f"{title}, {FILTER * 1e3:g} ms average ({sign})")
+        a.set_ylabel(label)
+        a.legend()
+
+
 def mark_events(axes, events, label_axes=None) -> None:
     """Dashed lines at the event times on every axis; named on `label_axes` (default the
     first)."""
@@ -73,25 +96,7 @@ def scenario_plots(res, sensors: dict, name: str, out: Path) -> list[Path]:
 
     fig, axes = plt.subplots(3, 2, figsize=(13, 10), sharex=True)
     a = axes.ravel()
-    a[0].plot(t, res["vehicle.v3"] * 1e3, lw=0.8, color="C3")
-    a[0].set_title("Body vertical displacement v3 (up +)")
-    a[0].set_ylabel("v3 (mm)")
-    a[1].plot(t, res["vehicle.phi"] * 1e3, lw=0.8, color="C4")
-    a[1].set_title("Body pitch phi (nose-up +)")
-    a[1].set_ylabel("phi (mrad)")
-    a[2].plot(t, res["vehicle.u3"] * 1e3, lw=0.8, color="C5")
-    a[2].set_title("Body surge u3, relative to the averaged motion (+X)")
-    a[2].set_ylabel("u3 (mm)")
-    for n in ("contact.R1", "contact.R2"):
-        a[3].plot(t, centred_average(t, res[n], FILTER) / 1e3, lw=0.8, label=n)
-    a[3].set_title(f"Vertical contact forces, {FILTER * 1e3:g} ms average (compression +)")
-    a[3].set_ylabel("R (kN)")
-    a[3].legend()
-    for n in ("contact.R1x", "contact.R2x"):
-        a[4].plot(t, centred_average(t, res[n], FILTER) / 1e3, lw=0.8, label=n)
-    a[4].set_title(f"Longitudinal wheel forces on the road, {FILTER * 1e3:g} ms average (+X)")
-    a[4].set_ylabel("Rx (kN)")
-    a[4].legend()
+    vehicle_panels(a[0:3], a[3:5], t, lambda n: res[n], lw=0.8)
     a[5].plot(t, res["vehicle.v"], lw=1.0, color="C0", label="v (vehicle)")
     if "v_ref" in res.names:
         a[5].plot(t, res["v_ref"], lw=1.0, color="k", ls="--", label="v_ref (target speed)")
@@ -130,28 +135,10 @@ def case_plot(result, case, sensors: dict[str, float], path: Path) -> None:
     ax[1].plot(t, result["sensor[2].u"] * 1e3, lw=0.9, color="C2")
     ax[1].set_title(f"Deck longitudinal displacement at x = {sensors['sensor[2]']:g} m (+X)")
     ax[1].set_ylabel("u (mm)")
-    ax[2].plot(t, result["vehicle.v3"] * 1e3, lw=0.9, color="C3")
-    ax[2].set_title("Body vertical displacement v3 (up +)")
-    ax[2].set_ylabel("v3 (mm)")
-    ax[3].plot(t, result["vehicle.phi"] * 1e3, lw=0.9, color="C4")
-    ax[3].set_title("Body pitch phi (nose-up +)")
-    ax[3].set_ylabel("phi (mrad)")
-    ax[4].plot(t, result["vehicle.u3"] * 1e3, lw=0.9, color="C5")
-    ax[4].set_title("Body surge u3, relative to the averaged motion (+X)")
-    ax[4].set_ylabel("u3 (mm)")
     ax[5].plot(t, result["vehicle.v"], lw=0.9, color="C6")
     ax[5].set_title("Speed v")
     ax[5].set_ylabel("v (m/s)")
-    for name in ("contact.R1", "contact.R2"):
-        ax[6].plot(t, centred_average(t, result[name], FILTER) / 1e3, lw=0.9, label=name)
-    ax[6].set_title(f"Vertical contact forces, {FILTER * 1e3:g} ms average (compr. +)")
-    ax[6].set_ylabel("R (kN)")
-    ax[6].legend()
-    for name in ("contact.R1x", "contact.R2x"):
-        ax[7].plot(t, centred_average(t, result[name], FILTER) / 1e3, lw=0.9, label=name)
-    ax[7].set_title(f"Longitudinal wheel forces on the road, {FILTER * 1e3:g} ms average (+X)")
-    ax[7].set_ylabel("Rx (kN)")
-    ax[7].legend()
+    vehicle_panels(ax[2:5], ax[6:8], t, lambda n: result[n], lw=0.9)
     events = []
     if case.t_accel_end < case.t_end:
         events.append((case.t_accel_end, "now a0 = 0"))
