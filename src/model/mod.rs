@@ -5,11 +5,13 @@
 //! names and XML writer are its own).
 #![forbid(unsafe_code)]
 
+pub mod build;
 pub mod description;
 pub mod error;
 pub mod fmu_state;
 pub mod guid;
 pub mod instance;
+pub mod layout;
 pub mod lifecycle;
 pub mod logging;
 pub mod outputs;

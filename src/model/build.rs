@@ -1,0 +1,165 @@
+//! A build of the FMU as a value: how many vehicle slots, sensors, piers and axles its
+//! variable table has. [`super::layout`] turns a build into the rows of the table, each bound
+//! to what it sets or reads (docs/architecture.md, "Builds as data").
+use std::fmt;
+
+/// The most slots, sensors, piers or axles a build may declare (keeps the table, and so the
+/// modelDescription and the per-instance values, of a reasonable size).
+pub const MAX_COUNT: usize = 1000;
+
+/// A build description.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Build {
+    /// Vehicle slots: `None` = the default FMU's one `two_axle` vehicle under the contract's
+    /// names (`vehicle.*`, `a0`, `contact.R1` ..); `Some(n)` = `n` slots `vehicle[1..n].*`,
+    /// each accepting any kind with a parameter table.
+    pub slots: Option<usize>,
+    /// Deck sensors `sensor[1..sensors]`.
+    pub sensors: usize,
+    /// Pier outputs `pier[1..piers]` (a pier the bridge does not have reads 0).
+    pub piers: usize,
+    /// Axle outputs `vehicle[k].axle[1..axles]` of every slot (an axle the vehicle does not
+    /// have reads 0); the default FMU's two-axle vehicle has 2.
+    pub axles: usize,
+}
+
+/// Why a build description is refused.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum BuildError {
+    /// A count out of its range.
+    Count {
+        /// Which count (`slots`, `sensors`, `piers`, `axles`).
+        what: &'static str,
+        /// The value given.
+        value: usize,
+        /// The allowed range in words.
+        allowed: String,
+    },
+    /// Two kinds a slot accepts give one parameter name different units.
+    UnitConflict {
+        /// The parameter's name (after `vehicle[k].`).
+        name: String,
+        /// The first kind and its unit.
+        first: (String, String),
+        /// The other kind and its unit.
+        second: (String, String),
+    },
+    /// Two rows of the generated table have one name (a kind parameter named like a slot's
+    /// own variable, e.g. `x0`).
+    DuplicateName(String),
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::Count {
+                what,
+                value,
+                allowed,
+            } => write!(f, "build: {what} = {value} (allowed: {allowed})"),
+            BuildError::UnitConflict {
+                name,
+                first,
+                second,
+            } => write!(
+                f,
+                "build: parameter {name} has unit {} in kind {} but {} in kind {}",
+                first.1, first.0, second.1, second.0
+            ),
+            BuildError::DuplicateName(name) => {
+                write!(f, "build: two variables are named {name}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for BuildError {}
+
+impl Build {
+    /// The default FMU: the contract's one two-axle vehicle, 4 sensors, 4 piers (model.md).
+    pub const fn default_fmu() -> Build {
+        Build {
+            slots: None,
+            sensors: 4,
+            piers: 4,
+            axles: 2,
+        }
+    }
+
+    /// A slot build with the traffic contract's default of 8 axles per slot.
+    pub const fn with_slots(slots: usize, sensors: usize, piers: usize) -> Build {
+        Build {
+            slots: Some(slots),
+            sensors,
+            piers,
+            axles: 8,
+        }
+    }
+
+    /// The number of vehicles the build holds (1 for the default FMU).
+    pub fn slot_count(&self) -> usize {
+        self.slots.unwrap_or(1)
+    }
+
+    /// Checks the counts: slots and axles >= 1, sensors and piers >= 0, each at most
+    /// [`MAX_COUNT`]; the default FMU has exactly 2 axles (its `contact.*` outputs).
+    pub fn check(&self) -> Result<(), BuildError> {
+        let range = |what, value: usize, min: usize| {
+            if (min..=MAX_COUNT).contains(&value) {
+                Ok(())
+            } else {
+                Err(BuildError::Count {
+                    what,
+                    value,
+                    allowed: format!(">= {min} and <= {MAX_COUNT}"),
+                })
+            }
+        };
+        if let Some(n) = self.slots {
+            range("slots", n, 1)?;
+            range("axles", self.axles, 1)?;
+        } else if self.axles != 2 {
+            return Err(BuildError::Count {
+                what: "axles",
+                value: self.axles,
+                allowed: "2 in the default FMU (contact.R1, contact.R2)".into(),
+            });
+        }
+        range("sensors", self.sensors, 0)?;
+        range("piers", self.piers, 0)
+    }
+}
+
+impl Default for Build {
+    fn default() -> Self {
+        Build::default_fmu()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_build_is_valid_and_counts_are_checked() {
+        assert_eq!(Build::default_fmu().check(), Ok(()));
+        assert_eq!(Build::default_fmu().slot_count(), 1);
+        assert_eq!(Build::with_slots(3, 5, 11).check(), Ok(()));
+        let bad = [
+            Build::with_slots(0, 4, 4),
+            Build::with_slots(1, 4, MAX_COUNT + 1),
+            Build {
+                axles: 0,
+                ..Build::with_slots(1, 4, 4)
+            },
+            Build {
+                axles: 3,
+                ..Build::default_fmu()
+            },
+        ];
+        for b in bad {
+            let msg = b.check().unwrap_err().to_string();
+            assert!(msg.contains("allowed"), "{msg}");
+        }
+    }
+}
