@@ -17,9 +17,10 @@
 //!   derivative applies to the next step only.
 use super::error::ModelError;
 use super::fmu_state::Snapshot;
+use super::layout::default_layout;
 use super::lifecycle::Phase;
 use super::logging::{Level, LogCategory, LogSettings, Message};
-use super::outputs::{output_kin, output_value};
+use super::outputs::OutputPlan;
 use super::params::build_config;
 use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
@@ -40,6 +41,8 @@ pub struct Instance {
     values: Values,
     sim: Option<Simulation>,
     sim_values: Option<Values>,
+    /// The output rows resolved against `sim` (built with it).
+    plan: Option<OutputPlan>,
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
@@ -62,6 +65,7 @@ impl Instance {
             values: Values::defaults(),
             sim: None,
             sim_values: None,
+            plan: None,
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
@@ -189,8 +193,7 @@ impl Instance {
     /// Back to phase `Instantiated` with the start values (logging settings kept).
     pub fn reset(&mut self) -> Result<(), ModelError> {
         self.values = Values::defaults();
-        self.sim = None;
-        self.sim_values = None;
+        self.uninstall();
         self.time = 0.0;
         self.start_time = 0.0;
         self.stop_time = None;
@@ -203,6 +206,20 @@ impl Instance {
         Ok(())
     }
 
+    /// Takes `sim`, built from `values`, with its output plan.
+    fn install(&mut self, sim: Simulation, values: Values) {
+        self.plan = Some(OutputPlan::new(default_layout(), &sim, &values));
+        self.sim = Some(sim);
+        self.sim_values = Some(values);
+    }
+
+    /// Drops the simulation and its plan.
+    fn uninstall(&mut self) {
+        self.sim = None;
+        self.sim_values = None;
+        self.plan = None;
+    }
+
     fn ensure_simulation(&mut self) -> Result<(), ModelError> {
         let fresh = matches!(&self.sim_values, Some(v) if v.same_parameters(&self.values));
         if self.sim.is_some() && fresh {
@@ -211,8 +228,7 @@ impl Instance {
         let config = build_config(&self.values, self.resources.as_deref())?;
         let sim = Simulation::new(config)?;
         let counters = sim.counters();
-        self.sim = Some(sim);
-        self.sim_values = Some(self.values.clone());
+        self.install(sim, self.values.clone());
         self.note(LogCategory::Events, Level::Ok, || {
             "simulation built from the parameters".into()
         });
@@ -250,9 +266,11 @@ impl Instance {
             // t = 0 values for the current parameters.
             self.ensure_simulation()?;
         }
-        let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation)?;
-        let a0 = self.values.real(Vr::A0);
-        output_value(v, sim, &self.values, a0).ok_or(ModelError::NoSimulation)
+        let (Some(sim), Some(plan)) = (self.sim.as_ref(), self.plan.as_ref()) else {
+            return Err(ModelError::NoSimulation);
+        };
+        plan.value(v as usize, sim, &self.values)
+            .ok_or(ModelError::NoSimulation)
     }
 
     /// The value of one Integer variable.
@@ -358,8 +376,10 @@ impl Instance {
         if self.sim.is_none() {
             self.ensure_simulation()?;
         }
-        let sim = self.sim.as_ref().ok_or(ModelError::NoSimulation)?;
-        let kin = output_kin(v, sim, &self.values).ok_or_else(|| {
+        let (Some(sim), Some(plan)) = (self.sim.as_ref(), self.plan.as_ref()) else {
+            return Err(ModelError::NoSimulation);
+        };
+        let kin = plan.kin(v as usize, sim).ok_or_else(|| {
             arg(format!(
                 "{} has no output derivatives (only displacement outputs do)",
                 v.name()
@@ -477,15 +497,11 @@ impl Instance {
                         let config = build_config(&snap.values, self.resources.as_deref())?;
                         let mut sim = Simulation::new(config)?;
                         sim.restore(state)?;
-                        self.sim = Some(sim);
-                        self.sim_values = Some(snap.values.clone());
+                        self.install(sim, snap.values.clone());
                     }
                 }
             }
-            None => {
-                self.sim = None;
-                self.sim_values = None;
-            }
+            None => self.uninstall(),
         }
         self.phase = snap.phase;
         self.values = snap.values.clone();

@@ -10,11 +10,13 @@
 //! `vehicle[k].*` rows.
 use super::build::{Build, BuildError};
 use super::variables::{Causality, Initial, Start, VarType, Variability};
+use std::sync::LazyLock;
+use vbi_physics::error::{RoadField, SectionField};
 use vbi_physics::vehicle::{
     KindParams, RailCarParams, SprungMassParams, ThreeAxleParams, TractorSemitrailerParams,
     TwoAxleParams,
 };
-use vbi_physics::VehicleKind;
+use vbi_physics::{Param, SimulationConfig, VehicleKind};
 
 /// A bridge, solver, contact or road parameter (one per build, whatever its slots).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -264,6 +266,34 @@ pub struct GlobalRow {
     pub unit: Option<&'static str>,
     /// The description.
     pub description: &'static str,
+    /// What it sets in the simulation configuration.
+    pub field: Field,
+    /// The physics' id of the parameter (the one its validation errors name), if any.
+    pub param: Option<Param>,
+}
+
+/// Where a global parameter goes in a [`SimulationConfig`].
+#[derive(Clone, Copy)]
+pub enum Field {
+    /// A count (Integer, checked `>= 1 and <= 100000`).
+    Count(fn(&mut SimulationConfig) -> &mut usize),
+    /// A Real.
+    Real(fn(&mut SimulationConfig) -> &mut f64),
+    /// A Boolean.
+    Flag(fn(&mut SimulationConfig) -> &mut bool),
+    /// A road parameter: read when the road profile is made (`params::road`).
+    Road,
+}
+
+impl std::fmt::Debug for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Field::Count(_) => "Count",
+            Field::Real(_) => "Real",
+            Field::Flag(_) => "Flag",
+            Field::Road => "Road",
+        })
+    }
 }
 
 const fn global(
@@ -281,6 +311,32 @@ const fn global(
         start,
         unit,
         description,
+        field: Field::Road,
+        param: None,
+    }
+}
+
+impl GlobalRow {
+    const fn sets_flag(self) -> GlobalRow {
+        GlobalRow {
+            field: Field::Flag(|c| &mut c.contact_continuous),
+            ..self
+        }
+    }
+
+    const fn names(self, param: Param) -> GlobalRow {
+        GlobalRow {
+            param: Some(param),
+            ..self
+        }
+    }
+
+    const fn sets(self, field: Field, param: Param) -> GlobalRow {
+        GlobalRow {
+            field,
+            param: Some(param),
+            ..self
+        }
     }
 }
 
@@ -309,13 +365,18 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         "bridge.nSpans",
         3,
         "Number of spans (>= 1); there are nSpans + 1 piers",
-    ),
+    )
+    .sets(Field::Count(|c| &mut c.bridge.n_spans), Param::SpanCount),
     greal(
         Global::BridgeSpanLength,
         "bridge.spanLength",
         40.0,
         "m",
         "Span length",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.span_length),
+        Param::SpanLength,
     ),
     greal(
         Global::BridgePierHeight,
@@ -323,18 +384,30 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         15.0,
         "m",
         "Pier height from base to deck",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.pier_height),
+        Param::PierHeight,
     ),
     gint(
         Global::BridgeElementsPerSpan,
         "bridge.elementsPerSpan",
         6,
         "Equal deck elements per span (>= 1)",
+    )
+    .sets(
+        Field::Count(|c| &mut c.bridge.elements_per_span),
+        Param::ElementsPerSpan,
     ),
     gint(
         Global::BridgeElementsPerPier,
         "bridge.elementsPerPier",
         4,
         "Equal elements per pier (>= 1)",
+    )
+    .sets(
+        Field::Count(|c| &mut c.bridge.elements_per_pier),
+        Param::ElementsPerPier,
     ),
     greal(
         Global::BridgeE,
@@ -342,6 +415,10 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         2e11,
         "Pa",
         "Deck Young's modulus",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.deck.e),
+        Param::Deck(SectionField::YoungsModulus),
     ),
     greal(
         Global::BridgeA,
@@ -349,6 +426,10 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         0.2,
         "m2",
         "Deck cross-section area",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.deck.area),
+        Param::Deck(SectionField::Area),
     ),
     greal(
         Global::BridgeI,
@@ -356,6 +437,10 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         0.03,
         "m4",
         "Deck second moment of area",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.deck.inertia),
+        Param::Deck(SectionField::Inertia),
     ),
     greal(
         Global::BridgeMassPerLength,
@@ -363,20 +448,35 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         4e3,
         "kg/m",
         "Deck mass per length",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.deck.mass_per_length),
+        Param::Deck(SectionField::MassPerLength),
     ),
     gratio(
         Global::BridgeDampingRatio,
         "bridge.dampingRatio",
         0.0,
         "Rayleigh damping ratio on the first two natural frequencies (>= 0, < 1)",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.damping_ratio),
+        Param::DampingRatio,
     ),
-    greal(Global::PierE, "pier.E", 2e11, "Pa", "Pier Young's modulus"),
+    greal(Global::PierE, "pier.E", 2e11, "Pa", "Pier Young's modulus").sets(
+        Field::Real(|c| &mut c.bridge.pier.e),
+        Param::Pier(SectionField::YoungsModulus),
+    ),
     greal(
         Global::PierA,
         "pier.A",
         0.2,
         "m2",
         "Pier cross-section area",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.pier.area),
+        Param::Pier(SectionField::Area),
     ),
     greal(
         Global::PierI,
@@ -384,6 +484,10 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         0.03,
         "m4",
         "Pier second moment of area",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.pier.inertia),
+        Param::Pier(SectionField::Inertia),
     ),
     greal(
         Global::PierMassPerLength,
@@ -391,6 +495,10 @@ pub static BRIDGE_ROWS: &[GlobalRow] = &[
         4e3,
         "kg/m",
         "Pier mass per length",
+    )
+    .sets(
+        Field::Real(|c| &mut c.bridge.pier.mass_per_length),
+        Param::Pier(SectionField::MassPerLength),
     ),
 ];
 
@@ -403,33 +511,43 @@ pub static MODEL_ROWS: &[GlobalRow] = &[
         Start::Boolean(true),
         None,
         "Contact forces continuous across the deck ends (false = the paper's literal switching)",
-    ),
+    )
+    .sets_flag(),
     greal(
         Global::G,
         "g",
         9.81,
         "m/s2",
         "Gravity, on the vehicle masses only",
-    ),
+    )
+    .sets(Field::Real(|c| &mut c.g), Param::Gravity),
     greal(
         Global::SolverDt,
         "solver.dt",
         1e-3,
         "s",
         "Newmark time step; communication steps are split into substeps of at most dt",
-    ),
-    gratio(Global::SolverBeta, "solver.beta", 0.25, "Newmark beta"),
-    gratio(Global::SolverGamma, "solver.gamma", 0.5, "Newmark gamma"),
+    )
+    .sets(Field::Real(|c| &mut c.dt), Param::TimeStep),
+    gratio(Global::SolverBeta, "solver.beta", 0.25, "Newmark beta")
+        .sets(Field::Real(|c| &mut c.newmark.beta), Param::NewmarkBeta),
+    gratio(Global::SolverGamma, "solver.gamma", 0.5, "Newmark gamma")
+        .sets(Field::Real(|c| &mut c.newmark.gamma), Param::NewmarkGamma),
 ];
 
 /// The road parameters (after the sensor positions).
 pub static ROAD_ROWS: &[GlobalRow] = &[
     global(Global::RoadProfileFile, "road.profileFile", VarType::String, Start::String(""), None, "Road profile: two-column CSV x,r (m, m; '#' comments), a file name relative to the FMU's resources folder or an absolute file URI; empty = no table"),
-    greal(Global::RoadGd, "road.Gd", 0.0, "m3", "ISO 8608 displacement PSD Gd(n0 = 0.1 cycle/m) of a random road profile; 0 = none (exclusive with road.profileFile)"),
+    greal(Global::RoadGd, "road.Gd", 0.0, "m3", "ISO 8608 displacement PSD Gd(n0 = 0.1 cycle/m) of a random road profile; 0 = none (exclusive with road.profileFile)").names(Param::Road(RoadField::GdN0)),
     gint(Global::RoadSeed, "road.seed", 1, "Seed of the random road profile (>= 0)"),
-    greal(Global::RoadNMin, "road.nMin", 0.01, "cycle/m", "Lowest spatial frequency of the random road profile"),
-    greal(Global::RoadNMax, "road.nMax", 10.0, "cycle/m", "Highest spatial frequency of the random road profile"),
+    greal(Global::RoadNMin, "road.nMin", 0.01, "cycle/m", "Lowest spatial frequency of the random road profile").names(Param::Road(RoadField::NMin)),
+    greal(Global::RoadNMax, "road.nMax", 10.0, "cycle/m", "Highest spatial frequency of the random road profile").names(Param::Road(RoadField::NMax)),
 ];
+
+/// Every global parameter row, in table order.
+pub fn global_rows() -> impl Iterator<Item = &'static GlobalRow> {
+    BRIDGE_ROWS.iter().chain(MODEL_ROWS).chain(ROAD_ROWS)
+}
 
 /// The default bridge's deck length (3 spans of 40 m), for the sensors' default positions.
 const DEFAULT_DECK: f64 = 120.0;
@@ -709,6 +827,28 @@ impl Layout {
     }
 }
 
+/// The layout of `build`, generated once per distinct build for the life of the process (the
+/// rows' names are then `'static`, as the errors that name them need).
+pub fn interned(build: Build) -> Result<&'static Layout, BuildError> {
+    static BUILDS: std::sync::Mutex<Vec<&'static Layout>> = std::sync::Mutex::new(Vec::new());
+    if build == Build::default_fmu() {
+        return Ok(default_layout());
+    }
+    let mut builds = BUILDS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(layout) = builds.iter().find(|l| l.build == build) {
+        return Ok(layout);
+    }
+    let layout: &'static Layout = Box::leak(Box::new(Layout::new(build)?));
+    builds.push(layout);
+    Ok(layout)
+}
+
+/// The default FMU's layout, generated once.
+pub fn default_layout() -> &'static Layout {
+    static DEFAULT: LazyLock<Layout> = LazyLock::new(Layout::default_fmu);
+    &DEFAULT
+}
+
 fn default_vehicle_parameters(rows: &mut Vec<Row>) {
     for r in TwoAxleParams::table() {
         rows.push(
@@ -973,25 +1113,87 @@ fn pier_outputs(rows: &mut Vec<Row>, piers: usize, axial: bool) {
 #[cfg(test)]
 mod tests {
     use super::super::units::unit;
-    use super::super::variables::VARIABLES;
     use super::*;
 
+    /// The value of attribute `key` in `tag`, unescaped.
+    fn attr(tag: &str, key: &str) -> Option<String> {
+        let start = tag.find(&format!(" {key}=\""))? + key.len() + 3;
+        let len = tag[start..].find('"')?;
+        Some(
+            tag[start..start + len]
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&apos;", "'")
+                .replace("&amp;", "&"),
+        )
+    }
+
+    /// The default build against the committed modelDescription (written from the former
+    /// hand-kept table): every row's name, value reference, description, causality,
+    /// variability, initial, type, start, unit and feedthrough.
     #[test]
-    fn default_build_generates_the_static_table_exactly() {
+    fn default_build_generates_the_committed_table_exactly() {
+        let xml = include_str!("../../modelDescription/modelDescription.xml");
+        let blocks: Vec<&str> = xml.split("<ScalarVariable ").skip(1).collect();
         let layout = Layout::default_fmu();
-        assert_eq!(layout.rows.len(), VARIABLES.len());
-        for (i, (row, v)) in layout.rows.iter().zip(VARIABLES).enumerate() {
-            assert_eq!(v.vr as usize, i);
-            let s = &v.spec;
-            assert_eq!(row.name, v.name, "row {i}");
-            assert_eq!(row.ty, s.ty, "{}", v.name);
-            assert_eq!(row.causality, s.causality, "{}", v.name);
-            assert_eq!(row.variability, s.variability, "{}", v.name);
-            assert_eq!(row.initial, s.initial, "{}", v.name);
-            assert_eq!(row.start, s.start, "{}", v.name);
-            assert_eq!(row.unit, s.unit, "{}", v.name);
-            assert_eq!(row.description, s.description, "{}", v.name);
-            assert_eq!(row.feedthrough, s.feedthrough, "{}", v.name);
+        assert_eq!(layout.rows.len(), blocks.len());
+        let outputs = &xml[xml.find("<Outputs>").unwrap()..xml.find("</Outputs>").unwrap()];
+        let a0 = layout.by_name("a0").unwrap().0 + 1;
+        for (i, (row, block)) in layout.rows.iter().zip(&blocks).enumerate() {
+            let (head, rest) = block.split_once('>').unwrap();
+            let head = format!(" {head}");
+            let ty_tag = rest.trim_start().split_once("/>").unwrap().0;
+            let ty_tag = format!("{} ", ty_tag.trim_end());
+            let n = &row.name;
+            assert_eq!(attr(&head, "name").as_deref(), Some(n.as_str()), "row {i}");
+            assert_eq!(attr(&head, "valueReference"), Some(i.to_string()), "{n}");
+            assert_eq!(
+                attr(&head, "description"),
+                Some(row.description.clone()),
+                "{n}"
+            );
+            assert_eq!(
+                attr(&head, "causality").as_deref(),
+                Some(row.causality.name()),
+                "{n}"
+            );
+            assert_eq!(
+                attr(&head, "variability").as_deref(),
+                Some(row.variability.name()),
+                "{n}"
+            );
+            assert_eq!(
+                attr(&head, "initial").as_deref(),
+                row.initial.map(|x| x.name()),
+                "{n}"
+            );
+            assert!(
+                ty_tag.starts_with(&format!("<{} ", row.ty.name())),
+                "{n}: {ty_tag}"
+            );
+            assert_eq!(attr(&ty_tag, "unit").as_deref(), row.unit, "{n}");
+            let start = attr(&ty_tag, "start");
+            match row.start {
+                Start::Real(x) => assert_eq!(start.unwrap().parse::<f64>(), Ok(x), "{n}"),
+                Start::Integer(k) => assert_eq!(start.unwrap().parse::<i32>(), Ok(k), "{n}"),
+                Start::Boolean(b) => assert_eq!(start, Some(b.to_string()), "{n}"),
+                Start::String(t) => assert_eq!(start.as_deref(), Some(t), "{n}"),
+                Start::None => assert_eq!(start, None, "{n}"),
+            }
+            if row.causality == Causality::Output {
+                let unknown = format!("<Unknown index=\"{}\" dependencies=\"", i + 1);
+                let deps = outputs[outputs.find(&unknown).unwrap() + unknown.len()..]
+                    .split('"')
+                    .next()
+                    .unwrap();
+                let expected = if row.feedthrough {
+                    a0.to_string()
+                } else {
+                    String::new()
+                };
+                assert_eq!(deps, expected, "{n}");
+            }
         }
     }
 

@@ -1,12 +1,13 @@
-//! The mapping from output variables to the physics outputs.
+//! The outputs of a layout read from a built simulation through their bindings.
 //!
-//! Output k of the table reads the one (two-axle) vehicle of the simulation by its DOF
-//! indices and wheel numbers (no lookup per read), the deck at `sensor[k].x`
-//! or the base of pier k (k = 1 is the pier at x = 0). Pier outputs of a pier that does not
-//! exist (k > nSpans + 1) read 0.
+//! [`OutputPlan::new`] resolves every output row once, when the simulation is built: a
+//! vehicle channel to its [`ChannelId`], a sensor to its position, a pier to its index. A read
+//! ([`OutputPlan::value`], [`OutputPlan::kin`]) is then an index into the plan, no lookup by
+//! name. A channel the vehicle does not have (an axle beyond its last), a pier the bridge does
+//! not have (k > nSpans + 1) and a slot without a vehicle read 0.
+use super::layout::{Binding, Layout, MotionQ, PierQ, SensorQ};
 use super::values::Values;
-use super::variables::Vr;
-use vbi_physics::vehicle::two_axle;
+use vbi_physics::vehicle::ChannelId;
 use vbi_physics::{Kin, Simulation};
 
 /// The effective averaged acceleration for the current input: `a0`, or 0 while the vehicle
@@ -19,76 +20,156 @@ pub fn effective_acceleration(speed: f64, a0: f64) -> f64 {
     }
 }
 
-fn sensor_x(values: &Values, k: usize) -> f64 {
-    let vr = [Vr::Sensor1X, Vr::Sensor2X, Vr::Sensor3X, Vr::Sensor4X][k];
-    values.real(vr)
+/// What one output row reads, resolved against a simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Reader {
+    /// Vehicle `slot`'s averaged motion.
+    Motion { slot: usize, q: MotionQ },
+    /// Vehicle `slot`'s channel (its acceleration when `acceleration`).
+    Channel {
+        slot: usize,
+        id: ChannelId,
+        acceleration: bool,
+    },
+    /// The deck at `x`.
+    Sensor { x: f64, q: SensorQ },
+    /// Pier `pier`'s base.
+    Pier { pier: usize, q: PierQ },
+    /// Nothing there: reads 0.
+    Zero,
 }
 
-fn pier(sim: &Simulation, k: usize) -> Option<vbi_physics::PierBaseForces> {
-    (k < sim.pier_count()).then(|| sim.pier_base(k))
+/// The output rows of a layout resolved against one simulation (rebuilt with it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputPlan {
+    /// Per value reference: the reader of an output row, `None` for other rows.
+    readers: Vec<Option<Reader>>,
+    /// Per vehicle: the row of its a0 input (the value reference of `vehicle.a` reads it).
+    a0: Vec<Option<usize>>,
 }
 
-/// The kinematic triple (displacement, velocity, acceleration) of a displacement output, for
-/// `fmi2GetRealOutputDerivatives`; `None` for outputs that are not displacements.
-pub fn output_kin(vr: Vr, sim: &Simulation, values: &Values) -> Option<Kin> {
-    let veh = || sim.vehicle(0);
-    let deck = |k| sim.deck(sensor_x(values, k));
-    Some(match vr {
-        Vr::VehicleX => veh().motion(),
-        Vr::VehicleV3 => veh().dof(two_axle::V3),
-        Vr::VehiclePhi => veh().dof(two_axle::PHI),
-        Vr::VehicleV1 => veh().dof(two_axle::V1),
-        Vr::VehicleV2 => veh().dof(two_axle::V2),
-        Vr::VehicleU3 => veh().dof(two_axle::U3),
-        Vr::VehicleU1 => veh().dof(two_axle::U1),
-        Vr::VehicleU2 => veh().dof(two_axle::U2),
-        Vr::Sensor1W => deck(0).w,
-        Vr::Sensor2W => deck(1).w,
-        Vr::Sensor3W => deck(2).w,
-        Vr::Sensor4W => deck(3).w,
-        Vr::Sensor1U => deck(0).u,
-        Vr::Sensor2U => deck(1).u,
-        Vr::Sensor3U => deck(2).u,
-        Vr::Sensor4U => deck(3).u,
-        _ => return None,
-    })
-}
-
-/// The value of an output variable; `None` if `vr` is not an output.
-pub fn output_value(vr: Vr, sim: &Simulation, values: &Values, a0: f64) -> Option<f64> {
-    if let Some(kin) = output_kin(vr, sim, values) {
-        return Some(kin.d);
+impl OutputPlan {
+    /// Resolves the output rows of `layout` against `sim`, built from `values`.
+    pub fn new(layout: &Layout, sim: &Simulation, values: &Values) -> OutputPlan {
+        let slots = sim.config().vehicles.len();
+        let mut a0 = vec![None; slots];
+        let mut sensor_x = Vec::new();
+        for (i, row) in layout.rows.iter().enumerate() {
+            match row.binding {
+                Binding::SlotA0(k) if k < slots => a0[k] = Some(i),
+                Binding::SensorX(s) => {
+                    sensor_x.resize(sensor_x.len().max(s + 1), 0.0);
+                    sensor_x[s] = values.real_at(i);
+                }
+                _ => {}
+            }
+        }
+        let readers = layout
+            .rows
+            .iter()
+            .map(|row| match &row.binding {
+                Binding::Motion { slot, q } if *slot < slots => {
+                    Some(Reader::Motion { slot: *slot, q: *q })
+                }
+                Binding::Channel {
+                    slot,
+                    channel,
+                    acceleration,
+                } if *slot < slots => Some(sim.vehicle(*slot).model().channel_id(channel).map_or(
+                    Reader::Zero,
+                    |id| Reader::Channel {
+                        slot: *slot,
+                        id,
+                        acceleration: *acceleration,
+                    },
+                )),
+                Binding::Sensor { sensor, q } => Some(Reader::Sensor {
+                    x: sensor_x.get(*sensor).copied().unwrap_or(f64::NAN),
+                    q: *q,
+                }),
+                Binding::Pier { pier, q } if *pier < sim.pier_count() => {
+                    Some(Reader::Pier { pier: *pier, q: *q })
+                }
+                Binding::Motion { .. } | Binding::Channel { .. } | Binding::Pier { .. } => {
+                    Some(Reader::Zero)
+                }
+                _ => None,
+            })
+            .collect();
+        OutputPlan { readers, a0 }
     }
-    let veh = || sim.vehicle(0);
-    let deck = |k| sim.deck(sensor_x(values, k));
-    let shear = |k| pier(sim, k).map_or(0.0, |p| p.shear);
-    let moment = |k| pier(sim, k).map_or(0.0, |p| p.moment);
-    Some(match vr {
-        Vr::VehicleV => veh().motion().v,
-        Vr::VehicleA => effective_acceleration(veh().motion().v, a0),
-        Vr::VehicleA3 => veh().dof(two_axle::V3).a,
-        Vr::ContactR1 => veh().wheel_force(0).0,
-        Vr::ContactR2 => veh().wheel_force(1).0,
-        Vr::ContactR1x => veh().wheel_force(0).1,
-        Vr::ContactR2x => veh().wheel_force(1).1,
-        Vr::Sensor1A => deck(0).w.a,
-        Vr::Sensor2A => deck(1).w.a,
-        Vr::Sensor3A => deck(2).w.a,
-        Vr::Sensor4A => deck(3).w.a,
-        Vr::Sensor1M => deck(0).moment,
-        Vr::Sensor2M => deck(1).moment,
-        Vr::Sensor3M => deck(2).moment,
-        Vr::Sensor4M => deck(3).moment,
-        Vr::Pier1V => shear(0),
-        Vr::Pier2V => shear(1),
-        Vr::Pier3V => shear(2),
-        Vr::Pier4V => shear(3),
-        Vr::Pier1M => moment(0),
-        Vr::Pier2M => moment(1),
-        Vr::Pier3M => moment(2),
-        Vr::Pier4M => moment(3),
-        _ => return None,
-    })
+
+    fn reader(&self, vr: usize) -> Option<Reader> {
+        self.readers.get(vr).copied().flatten()
+    }
+
+    /// The kinematic triple (displacement, velocity, acceleration) of a displacement output,
+    /// for `fmi2GetRealOutputDerivatives`; `None` for outputs that are not displacements
+    /// (speeds, accelerations, forces, moments) and for rows that are not outputs.
+    pub fn kin(&self, vr: usize, sim: &Simulation) -> Option<Kin> {
+        match self.reader(vr)? {
+            Reader::Motion {
+                slot,
+                q: MotionQ::X,
+            } => Some(sim.vehicle(slot).motion()),
+            Reader::Channel {
+                slot,
+                id,
+                acceleration: false,
+            } => sim.vehicle(slot).channel_kin(id),
+            Reader::Sensor { x, q: SensorQ::W } => Some(sim.deck(x).w),
+            Reader::Sensor { x, q: SensorQ::U } => Some(sim.deck(x).u),
+            _ => None,
+        }
+    }
+
+    /// The value of output `vr`; `None` if `vr` is not an output. `values` gives the slots'
+    /// a0 inputs (for the effective acceleration).
+    pub fn value(&self, vr: usize, sim: &Simulation, values: &Values) -> Option<f64> {
+        Some(match self.reader(vr)? {
+            Reader::Motion { slot, q } => {
+                let m = sim.vehicle(slot).motion();
+                match q {
+                    MotionQ::X => m.d,
+                    MotionQ::V => m.v,
+                    MotionQ::A => {
+                        let a0 = self.a0[slot].map_or(0.0, |i| values.real_at(i));
+                        effective_acceleration(m.v, a0)
+                    }
+                }
+            }
+            Reader::Channel {
+                slot,
+                id,
+                acceleration,
+            } => {
+                let view = sim.vehicle(slot);
+                if acceleration {
+                    view.channel_kin(id).map_or(0.0, |k| k.a)
+                } else {
+                    view.channel(id)
+                }
+            }
+            Reader::Sensor { x, q } => {
+                let deck = sim.deck(x);
+                match q {
+                    SensorQ::W => deck.w.d,
+                    SensorQ::U => deck.u.d,
+                    SensorQ::A => deck.w.a,
+                    SensorQ::M => deck.moment,
+                }
+            }
+            Reader::Pier { pier, q } => {
+                let base = sim.pier_base(pier);
+                match q {
+                    PierQ::V => base.shear,
+                    PierQ::M => base.moment,
+                    PierQ::N => base.axial,
+                }
+            }
+            Reader::Zero => 0.0,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -101,8 +182,9 @@ mod tests {
     fn every_output_is_mapped_and_nothing_else() {
         let sim = Simulation::new(SimulationConfig::paper_example2()).unwrap();
         let values = Values::defaults();
+        let plan = OutputPlan::new(super::super::layout::default_layout(), &sim, &values);
         for v in VARIABLES {
-            let mapped = output_value(v.vr, &sim, &values, 0.0).is_some();
+            let mapped = plan.value(v.vr as usize, &sim, &values).is_some();
             assert_eq!(mapped, v.spec.causality == Causality::Output, "{}", v.name);
         }
     }

@@ -11,122 +11,109 @@
 //! `road.nMax`, sampled every `dx = 1 / (8 nMax)` from `min(0, x0) - D - 10 m` to
 //! `max(deck length, x0) + 200 m`.
 use super::error::ModelError;
+use super::layout::{default_layout, global_rows, table_kinds, Binding, Field, Global, Layout};
 use super::uri::resolve_resource;
 use super::values::Values;
-use super::variables::by_name;
-use super::variables::Vr;
+use super::variables::Start;
 use std::path::Path;
-use vbi_physics::error::{RoadField, SectionField};
+use vbi_physics::error::RoadField;
+use vbi_physics::vehicle::KindParams;
 use vbi_physics::Iso8608;
 use vbi_physics::{
-    BridgeConfig, NewmarkParams, Param, PhysicsError, RoadProfile, Section, SimulationConfig,
-    SolvePath, TwoAxleParams, VehicleConfig, VehicleKind,
+    Param, PhysicsError, RoadProfile, SimulationConfig, TwoAxleParams, VehicleConfig, VehicleKind,
 };
 
-fn param_err(vr: Vr, value: impl ToString, allowed: &str) -> ModelError {
+fn param_err(name: &'static str, value: impl ToString, allowed: &str) -> ModelError {
     ModelError::Parameter {
-        name: vr.name(),
+        name,
         value: value.to_string(),
         allowed: allowed.to_string(),
     }
 }
 
-fn count(values: &Values, vr: Vr) -> Result<usize, ModelError> {
-    let n = values.integer(vr);
-    if (1..=100_000).contains(&n) {
-        Ok(n as usize)
-    } else {
-        Err(param_err(vr, n, ">= 1 and <= 100000"))
-    }
-}
-
-fn section(values: &Values, e: Vr, a: Vr, i: Vr, m: Vr) -> Section {
-    Section {
-        e: values.real(e),
-        area: values.real(a),
-        inertia: values.real(i),
-        mass_per_length: values.real(m),
-    }
-}
-
-/// The variable name of a physics parameter id; `None` for parameters the FMU does not
-/// expose (they are derived from others, or belong to vehicles beyond the first).
+/// The variable of the default FMU naming a physics parameter id; `None` for parameters the
+/// FMU does not expose (they are derived from others, or belong to vehicles beyond the first).
 pub fn variable_of(param: Param) -> Option<&'static str> {
-    let section = |e, a, i, m, field| match field {
-        SectionField::YoungsModulus => e,
-        SectionField::Area => a,
-        SectionField::Inertia => i,
-        SectionField::MassPerLength => m,
-    };
-    let vr = match param {
-        Param::SpanCount => Vr::BridgeNSpans,
-        Param::SpanLength => Vr::BridgeSpanLength,
-        Param::PierHeight => Vr::BridgePierHeight,
-        Param::ElementsPerSpan => Vr::BridgeElementsPerSpan,
-        Param::ElementsPerPier => Vr::BridgeElementsPerPier,
-        Param::Deck(f) => section(
-            Vr::BridgeE,
-            Vr::BridgeA,
-            Vr::BridgeI,
-            Vr::BridgeMassPerLength,
-            f,
-        ),
-        Param::Pier(f) => section(Vr::PierE, Vr::PierA, Vr::PierI, Vr::PierMassPerLength, f),
-        Param::DampingRatio => Vr::BridgeDampingRatio,
-        // The FMU's one vehicle: the kind's parameter names are the variables' after `vehicle.`.
-        Param::Vehicle { index: 0, field } => {
-            return by_name(&format!("vehicle.{field}")).map(|v| v.name)
+    variable_in(default_layout(), &[Some(0)], param)
+}
+
+/// The variable of `layout` naming a physics parameter id; `vehicles[k]` is the slot of
+/// vehicle k of the configuration.
+pub fn variable_in(
+    layout: &'static Layout,
+    vehicles: &[Option<usize>],
+    param: Param,
+) -> Option<&'static str> {
+    let wanted = match param {
+        Param::Vehicle { index, field } => {
+            let slot = vehicles.get(index).copied().flatten()?;
+            match field {
+                "x0" => Binding::SlotX0(slot),
+                "v0" => Binding::SlotV0(slot),
+                _ => {
+                    return layout
+                        .rows
+                        .iter()
+                        .find(|r| r.binding == Binding::SlotParam { slot, name: field })
+                        .map(|r| r.name.as_str())
+                }
+            }
         }
-        Param::Gravity => Vr::G,
-        Param::TimeStep => Vr::SolverDt,
-        Param::NewmarkBeta => Vr::SolverBeta,
-        Param::NewmarkGamma => Vr::SolverGamma,
-        Param::Road(RoadField::GdN0) => Vr::RoadGd,
-        Param::Road(RoadField::NMin) => Vr::RoadNMin,
-        Param::Road(RoadField::NMax) => Vr::RoadNMax,
-        _ => return None,
+        param => {
+            let global = global_rows().find(|g| g.param == Some(param))?.global;
+            Binding::Global(global)
+        }
     };
-    Some(vr.name())
+    layout
+        .rows
+        .iter()
+        .find(|r| r.binding == wanted)
+        .map(|r| r.name.as_str())
 }
 
-fn vehicle(v: &Values) -> VehicleConfig {
-    let params = TwoAxleParams {
-        m1: v.real(Vr::VehicleM1),
-        m2: v.real(Vr::VehicleM2),
-        m3: v.real(Vr::VehicleM3),
-        inertia: v.real(Vr::VehicleI),
-        d1: v.real(Vr::VehicleD1),
-        d2: v.real(Vr::VehicleD2),
-        hc: v.real(Vr::VehicleHc),
-        k1: v.real(Vr::VehicleK1),
-        k2: v.real(Vr::VehicleK2),
-        kx1: v.real(Vr::VehicleKx1),
-        kx2: v.real(Vr::VehicleKx2),
-        c1: v.real(Vr::VehicleC1),
-        c2: v.real(Vr::VehicleC2),
-        cx1: v.real(Vr::VehicleCx1),
-        cx2: v.real(Vr::VehicleCx2),
-        contact_k1: v.real(Vr::VehicleContactK1),
-        contact_k2: v.real(Vr::VehicleContactK2),
-        contact_kx1: v.real(Vr::VehicleContactK1x),
-        contact_kx2: v.real(Vr::VehicleContactK2x),
-    };
-    VehicleConfig {
-        kind: VehicleKind::TwoAxle(params),
-        x0: v.real(Vr::VehicleX0),
-        v0: v.real(Vr::VehicleV0),
+/// A physics error as the FMU reports it: a parameter error names `layout`'s variable.
+fn physics_err(layout: &'static Layout, vehicles: &[Option<usize>], e: PhysicsError) -> ModelError {
+    if let PhysicsError::ParamOutOfRange {
+        param,
+        value,
+        allowed,
+    } = &e
+    {
+        if let Some(name) = variable_in(layout, vehicles, *param) {
+            return ModelError::Parameter {
+                name,
+                value: vbi_physics::error::number(*value),
+                allowed: allowed.to_string(),
+            };
+        }
     }
+    ModelError::Physics(e)
 }
 
-fn check_sensors(values: &Values, deck_length: f64) -> Result<(), ModelError> {
-    for vr in [Vr::Sensor1X, Vr::Sensor2X, Vr::Sensor3X, Vr::Sensor4X] {
-        let x = values.real(vr);
-        if !(x.is_finite() && (0.0..=deck_length).contains(&x)) {
-            return Err(param_err(
-                vr,
-                x,
-                &format!(">= 0 and <= deck length = {deck_length} m"),
-            ));
+/// The row (value reference and row) of global parameter `g` in `layout`.
+fn global_row(layout: &'static Layout, g: Global) -> (usize, &'static str) {
+    layout
+        .rows
+        .iter()
+        .position(|r| r.binding == Binding::Global(g))
+        .map_or((usize::MAX, ""), |i| (i, layout.rows[i].name.as_str()))
+}
+
+fn check_sensors(
+    layout: &'static Layout,
+    values: &Values,
+    deck_length: f64,
+) -> Result<(), ModelError> {
+    for (i, row) in layout.rows.iter().enumerate() {
+        if let Binding::SensorX(_) = row.binding {
+            let x = values.real_at(i);
+            if !(x.is_finite() && (0.0..=deck_length).contains(&x)) {
+                return Err(param_err(
+                    &row.name,
+                    x,
+                    &format!(">= 0 and <= deck length = {deck_length} m"),
+                ));
+            }
         }
     }
     Ok(())
@@ -163,18 +150,24 @@ fn read_profile(path: &Path) -> Result<String, ModelError> {
 }
 
 fn road(
+    layout: &'static Layout,
     values: &Values,
     resources: Option<&Path>,
     cfg: &SimulationConfig,
 ) -> Result<RoadProfile, ModelError> {
-    let gd = values.real(Vr::RoadGd);
+    let (gd_at, gd_name) = global_row(layout, Global::RoadGd);
+    let (file_at, _) = global_row(layout, Global::RoadProfileFile);
+    let (seed_at, seed_name) = global_row(layout, Global::RoadSeed);
+    let (n_min_at, _) = global_row(layout, Global::RoadNMin);
+    let (n_max_at, n_max_name) = global_row(layout, Global::RoadNMax);
+    let gd = values.real_at(gd_at);
     if !(gd.is_finite() && (0.0..=1.0).contains(&gd)) {
-        return Err(param_err(Vr::RoadGd, gd, ">= 0 and <= 1 m3"));
+        return Err(param_err(gd_name, gd, ">= 0 and <= 1 m3"));
     }
-    let file = values.string(Vr::RoadProfileFile);
+    let file = values.string_at(file_at);
     if !file.is_empty() {
         if gd > 0.0 {
-            return Err(param_err(Vr::RoadGd, gd, "0 when road.profileFile is set"));
+            return Err(param_err(gd_name, gd, "0 when road.profileFile is set"));
         }
         let path = resolve_resource(file, resources).map_err(|e| ModelError::Resource {
             reason: format!("road.profileFile: {e}"),
@@ -186,15 +179,15 @@ fn road(
     if gd == 0.0 {
         return Ok(RoadProfile::Flat);
     }
-    let seed = values.integer(Vr::RoadSeed);
+    let seed = values.integer_at(seed_at);
     let veh = &cfg.vehicles[0];
     let x_start = veh.x0.min(0.0) - veh.length() - 10.0;
     let x_end = cfg.bridge.deck_length().max(veh.x0) + 200.0;
-    let n_max = values.real(Vr::RoadNMax);
+    let n_max = values.real_at(n_max_at);
     let iso = Iso8608 {
         gd_n0: gd,
         waviness: 2.0,
-        n_min: values.real(Vr::RoadNMin),
+        n_min: values.real_at(n_min_at),
         n_max,
         seed: seed.max(0) as u64,
         x_start,
@@ -208,68 +201,128 @@ fn road(
             param: Param::Road(RoadField::Dx),
             ..
         } => param_err(
-            Vr::RoadNMax,
+            n_max_name,
             n_max,
             "small enough for at most 1e7 profile samples over the run (dx = 1/(8 nMax))",
         ),
-        e => e.into(),
+        e => physics_err(layout, &[], e),
     })?;
     if seed < 0 {
-        return Err(param_err(Vr::RoadSeed, seed, ">= 0"));
+        return Err(param_err(seed_name, seed, ">= 0"));
     }
-    Ok(RoadProfile::iso8608(&iso)?)
+    RoadProfile::iso8608(&iso).map_err(|e| physics_err(layout, &[], e))
 }
 
-/// Builds and validates the simulation configuration from the parameter values.
-/// `resources` is the FMU's resources folder, for a relative `road.profileFile`.
+/// Builds and validates the default FMU's simulation configuration from the parameter
+/// values. `resources` is the FMU's resources folder, for a relative `road.profileFile`.
 pub fn build_config(
     values: &Values,
     resources: Option<&Path>,
 ) -> Result<SimulationConfig, ModelError> {
-    let bridge = BridgeConfig {
-        n_spans: count(values, Vr::BridgeNSpans)?,
-        span_length: values.real(Vr::BridgeSpanLength),
-        pier_height: values.real(Vr::BridgePierHeight),
-        elements_per_span: count(values, Vr::BridgeElementsPerSpan)?,
-        elements_per_pier: count(values, Vr::BridgeElementsPerPier)?,
-        deck: section(
-            values,
-            Vr::BridgeE,
-            Vr::BridgeA,
-            Vr::BridgeI,
-            Vr::BridgeMassPerLength,
-        ),
-        pier: section(
-            values,
-            Vr::PierE,
-            Vr::PierA,
-            Vr::PierI,
-            Vr::PierMassPerLength,
-        ),
-        damping_ratio: values.real(Vr::BridgeDampingRatio),
+    build_config_for(default_layout(), values, resources).map(|(cfg, _)| cfg)
+}
+
+/// The kind named by slot `k`'s row `row` (`none` = an empty slot).
+fn slot_kind(row: &'static str, name: &str) -> Result<Option<VehicleKind>, ModelError> {
+    if name == "none" {
+        return Ok(None);
+    }
+    VehicleKind::with_defaults(name)
+        .filter(|_| table_kinds().iter().any(|t| t.kind == name))
+        .map(Some)
+        .ok_or_else(|| {
+            let kinds: Vec<&str> = table_kinds().iter().map(|t| t.kind).collect();
+            param_err(
+                row,
+                format!("\"{name}\""),
+                &format!("{} or none", kinds.join(", ")),
+            )
+        })
+}
+
+/// Builds and validates the simulation configuration of `layout` from the parameter values:
+/// one loop over the parameter rows, each applied through its binding. Also gives the slot
+/// of each vehicle of the configuration (empty slots have none).
+///
+/// A slot's kind starts from its own defaults; a kind parameter row whose value is its start
+/// value leaves the kind's default (rows shared by several kinds start at the first kind's).
+pub fn build_config_for(
+    layout: &'static Layout,
+    values: &Values,
+    resources: Option<&Path>,
+) -> Result<(SimulationConfig, Vec<Option<usize>>), ModelError> {
+    // Every field below is set by a row: the paper's configuration is only the frame.
+    let mut cfg = SimulationConfig::paper_example2();
+    let slots = layout.build.slot_count();
+    let mut kinds: Vec<Option<VehicleKind>> = match layout.build.slots {
+        None => vec![Some(VehicleKind::TwoAxle(TwoAxleParams::defaults()))],
+        Some(_) => vec![None; slots],
     };
-    let mut cfg = SimulationConfig {
-        bridge,
-        vehicles: vec![vehicle(values)],
-        newmark: NewmarkParams {
-            beta: values.real(Vr::SolverBeta),
-            gamma: values.real(Vr::SolverGamma),
-        },
-        dt: values.real(Vr::SolverDt),
-        g: values.real(Vr::G),
-        contact_continuous: values.boolean(Vr::ContactContinuous),
-        roughness: RoadProfile::Flat,
-        solve_path: SolvePath::LowRank,
-    };
-    cfg.validate()?;
-    check_sensors(values, cfg.bridge.deck_length())?;
-    cfg.roughness = road(values, resources, &cfg)?;
-    Ok(cfg)
+    let mut starts = vec![(0.0, 0.0); slots];
+    for (i, row) in layout.rows.iter().enumerate() {
+        if let Binding::SlotKind(k) = row.binding {
+            kinds[k] = slot_kind(&row.name, values.string_at(i))?;
+        }
+    }
+    for (i, row) in layout.rows.iter().enumerate() {
+        match row.binding {
+            Binding::Global(g) => match global_rows().find(|r| r.global == g).map(|r| r.field) {
+                Some(Field::Count(field)) => {
+                    let n = values.integer_at(i);
+                    if !(1..=100_000).contains(&n) {
+                        return Err(param_err(&row.name, n, ">= 1 and <= 100000"));
+                    }
+                    *field(&mut cfg) = n as usize;
+                }
+                Some(Field::Real(field)) => *field(&mut cfg) = values.real_at(i),
+                Some(Field::Flag(field)) => *field(&mut cfg) = values.boolean_at(i),
+                Some(Field::Road) | None => {}
+            },
+            Binding::SlotX0(k) => starts[k].0 = values.real_at(i),
+            Binding::SlotV0(k) => starts[k].1 = values.real_at(i),
+            Binding::SlotParam { slot, name } => {
+                let x = values.real_at(i);
+                if let Some(kind) = kinds[slot].as_mut() {
+                    if row.start != Start::Real(x) || layout.build.slots.is_none() {
+                        kind.set_param(name, x);
+                    }
+                }
+            }
+            Binding::SlotFile(_) if !values.string_at(i).is_empty() => {
+                return Err(param_err(
+                    &row.name,
+                    format!("\"{}\"", values.string_at(i)),
+                    "empty: this FMU does not read vehicle files yet",
+                ));
+            }
+            _ => {}
+        }
+    }
+    let mut slot_of = Vec::new();
+    cfg.vehicles = kinds
+        .into_iter()
+        .zip(starts)
+        .enumerate()
+        .filter_map(|(k, (kind, (x0, v0)))| {
+            kind.map(|kind| {
+                slot_of.push(Some(k));
+                VehicleConfig { kind, x0, v0 }
+            })
+        })
+        .collect();
+    cfg.validate()
+        .map_err(|e| physics_err(layout, &slot_of, e))?;
+    check_sensors(layout, values, cfg.bridge.deck_length())?;
+    cfg.roughness = road(layout, values, resources, &cfg)?;
+    Ok((cfg, slot_of))
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::build::Build;
+    use super::super::layout::interned;
     use super::super::values::Value;
+    use super::super::variables::Vr;
     use super::*;
 
     #[test]
@@ -297,6 +350,54 @@ mod tests {
             assert!(msg.contains(expected), "{msg}");
             assert!(msg.contains("allowed"), "{msg}");
         }
+    }
+
+    /// A slot build with the default two-axle vehicle in slot 1 and the other slots empty is
+    /// the default FMU's configuration.
+    #[test]
+    fn slot_build_with_one_two_axle_is_the_default_configuration() {
+        let layout = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let values = Values::for_layout(layout);
+        let (cfg, slots) = build_config_for(layout, &values, None).unwrap();
+        assert_eq!(cfg, SimulationConfig::paper_example2());
+        assert_eq!(slots, [Some(0)]);
+    }
+
+    #[test]
+    fn slot_build_errors_name_the_slot_variable() {
+        let layout = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let set = |values: &mut Values, name: &str, value: Value| {
+            values.set_at(layout.by_name(name).unwrap().0 as usize, value)
+        };
+        let mut v = Values::for_layout(layout);
+        set(
+            &mut v,
+            "vehicle[3].kind",
+            Value::String("three_axle".into()),
+        );
+        set(&mut v, "vehicle[3].m3", Value::Real(-1.0));
+        let msg = build_config_for(layout, &v, None).unwrap_err().to_string();
+        assert!(msg.contains("vehicle[3].m3 = -1"), "{msg}");
+        set(&mut v, "vehicle[3].m3", Value::Real(800.0));
+        set(&mut v, "vehicle[3].x0", Value::Real(-30.0));
+        let (cfg, slots) = build_config_for(layout, &v, None).unwrap();
+        assert_eq!(slots, [Some(0), Some(2)]);
+        assert_eq!(cfg.vehicles[1].kind.name(), "three_axle");
+        assert_eq!(cfg.vehicles[1].kind.param("m3"), Some(800.0));
+        assert_eq!(cfg.vehicles[1].x0, -30.0);
+        // Untouched shared rows keep the kind's own defaults.
+        let own = VehicleKind::with_defaults("three_axle").unwrap();
+        assert_eq!(cfg.vehicles[1].kind.param("m1"), own.param("m1"));
+        set(&mut v, "vehicle[2].kind", Value::String("bicycle".into()));
+        let msg = build_config_for(layout, &v, None).unwrap_err().to_string();
+        assert!(
+            msg.contains("vehicle[2].kind = \"bicycle\"") && msg.contains("none"),
+            "{msg}"
+        );
+        set(&mut v, "vehicle[2].kind", Value::String("none".into()));
+        set(&mut v, "vehicle[1].v0", Value::Real(-1.0));
+        let msg = build_config_for(layout, &v, None).unwrap_err().to_string();
+        assert!(msg.contains("vehicle[1].v0 = -1"), "{msg}");
     }
 
     #[test]

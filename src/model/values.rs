@@ -1,5 +1,6 @@
 //! The current values of the settable variables (parameters and the input), indexed by value
 //! reference. Outputs have no slot value: they are computed from the simulation.
+use super::layout::Layout;
 use super::variables::{Start, Vr, VARIABLES};
 
 /// One stored value.
@@ -51,6 +52,22 @@ impl Values {
         )
     }
 
+    /// The start values of `layout`'s rows.
+    pub fn for_layout(layout: &Layout) -> Self {
+        Values(
+            layout
+                .rows
+                .iter()
+                .map(|r| Value::from_start(r.start))
+                .collect(),
+        )
+    }
+
+    /// Replaces the stored value of row `i` (the caller checks the type against the table).
+    pub fn set_at(&mut self, i: usize, value: Value) {
+        self.0[i] = value;
+    }
+
     /// Builds from a list (used by FMU-state deserialization); `None` when the list does not
     /// match the table in length or types.
     pub fn from_vec(values: Vec<Value>) -> Option<Self> {
@@ -83,6 +100,35 @@ impl Values {
         match self.get(vr) {
             Value::Real(x) => *x,
             _ => f64::NAN,
+        }
+    }
+
+    /// The Real value of row `i` (NaN if it is not a Real or out of range).
+    pub fn real_at(&self, i: usize) -> f64 {
+        match self.0.get(i) {
+            Some(Value::Real(x)) => *x,
+            _ => f64::NAN,
+        }
+    }
+
+    /// The Integer value of row `i` (0 if it is not an Integer).
+    pub fn integer_at(&self, i: usize) -> i32 {
+        match self.0.get(i) {
+            Some(Value::Integer(k)) => *k,
+            _ => 0,
+        }
+    }
+
+    /// The Boolean value of row `i` (false if it is not a Boolean).
+    pub fn boolean_at(&self, i: usize) -> bool {
+        matches!(self.0.get(i), Some(Value::Boolean(true)))
+    }
+
+    /// The String value of row `i` ("" if it is not a String).
+    pub fn string_at(&self, i: usize) -> &str {
+        match self.0.get(i) {
+            Some(Value::String(s)) => s,
+            _ => "",
         }
     }
 

@@ -3,7 +3,8 @@
 //! from the variable table, so a core run and an FMU run name and compute every channel the
 //! same way and the list cannot drift from the modelDescription.
 use vbi_physics::coupled::Simulation;
-use vehicle_bridge::model::outputs::output_value;
+use vehicle_bridge::model::layout::default_layout;
+use vehicle_bridge::model::outputs::OutputPlan;
 use vehicle_bridge::model::values::{Value, Values};
 use vehicle_bridge::model::variables::{Causality, Vr, VARIABLES};
 
@@ -48,11 +49,12 @@ impl Channels {
 
     /// The value of every channel in the current state of `sim`, in column order.
     pub fn sample(&self, sim: &Simulation) -> Vec<f64> {
+        let plan = OutputPlan::new(default_layout(), sim, &self.values);
         self.outputs
             .iter()
             .map(|&vr| {
                 // Only the feedthrough output reads a0, and it is not among the channels.
-                output_value(vr, sim, &self.values, 0.0)
+                plan.value(vr as usize, sim, &self.values)
                     .expect("the channels are outputs of the table")
             })
             .collect()
