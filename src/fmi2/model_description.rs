@@ -7,17 +7,18 @@ use crate::model::description::{
     direct_dependencies, outputs, real_text, start_text, CAPABILITIES, DEFAULT_START_TIME,
     DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, MODEL_DESCRIPTION, MODEL_IDENTIFIER,
 };
-use crate::model::guid::guid;
+use crate::model::guid::guid_of;
+use crate::model::layout::{default_layout, Layout};
 use crate::model::logging::CATEGORIES;
 use crate::model::units::UNITS;
-use crate::model::variables::{VarType, Vr, VARIABLES};
+use crate::model::variables::VarType;
 use quick_xml::Writer;
 use std::io;
 
 /// The 1-based index of a variable in `ModelVariables`, by which FMI 2.0's model structure
 /// refers to it.
-pub fn index_of(vr: Vr) -> usize {
-    vr as usize + 1
+pub fn index_of(vr: usize) -> usize {
+    vr + 1
 }
 
 /// The FMI 2.0 element name of a variable type.
@@ -58,14 +59,13 @@ fn write_units<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
     Ok(())
 }
 
-fn write_variables<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
-    for v in VARIABLES {
-        let s = &v.spec;
-        let vr = (v.vr as u32).to_string();
+fn write_variables<W: io::Write>(w: &mut Writer<W>, layout: &Layout) -> io::Result<()> {
+    for (vr, s) in layout.rows.iter().enumerate() {
+        let vr = vr.to_string();
         let mut attrs = vec![
-            ("name", v.name),
+            ("name", s.name.as_str()),
             ("valueReference", vr.as_str()),
-            ("description", s.description),
+            ("description", s.description.as_str()),
             ("causality", s.causality.name()),
             ("variability", s.variability.name()),
         ];
@@ -89,14 +89,14 @@ fn write_variables<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
     Ok(())
 }
 
-fn write_structure<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
+fn write_structure<W: io::Write>(w: &mut Writer<W>, layout: &Layout) -> io::Result<()> {
     w.create_element("Outputs").write_inner_content(|w| {
-        for v in outputs() {
-            let index = index_of(v.vr).to_string();
+        for (vr, row) in outputs(layout) {
+            let index = index_of(vr).to_string();
             let el = w
                 .create_element("Unknown")
                 .with_attribute(("index", index.as_str()));
-            let inputs = direct_dependencies(v);
+            let inputs = direct_dependencies(layout, row);
             let el = if inputs.is_empty() {
                 el.with_attribute(("dependencies", ""))
             } else {
@@ -114,8 +114,8 @@ fn write_structure<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
     })?;
     w.create_element("InitialUnknowns")
         .write_inner_content(|w| {
-            for v in outputs() {
-                let index = index_of(v.vr).to_string();
+            for (vr, _) in outputs(layout) {
+                let index = index_of(vr).to_string();
                 w.create_element("Unknown")
                     .with_attribute(("index", index.as_str()))
                     .write_empty()?;
@@ -125,8 +125,8 @@ fn write_structure<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
     Ok(())
 }
 
-fn write_document<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
-    let guid = guid();
+fn write_document<W: io::Write>(w: &mut Writer<W>, layout: &Layout) -> io::Result<()> {
+    let guid = guid_of(layout);
     let tool = format!(
         "vehicle_bridge {} gen_model_description",
         env!("CARGO_PKG_VERSION")
@@ -200,19 +200,25 @@ fn write_document<W: io::Write>(w: &mut Writer<W>) -> io::Result<()> {
                 ])
                 .write_empty()?;
             w.create_element("ModelVariables")
-                .write_inner_content(write_variables)?;
+                .write_inner_content(|w| write_variables(w, layout))?;
             w.create_element("ModelStructure")
-                .write_inner_content(write_structure)?;
+                .write_inner_content(|w| write_structure(w, layout))?;
             Ok(())
         })?;
     Ok(())
 }
 
-/// The modelDescription.xml text (UTF-8, two-space indentation, trailing newline).
+/// The default FMU's modelDescription.xml text (UTF-8, two-space indentation, trailing
+/// newline).
 pub fn model_description_xml() -> String {
+    model_description_xml_for(default_layout())
+}
+
+/// The modelDescription.xml text of the FMU of `layout`.
+pub fn model_description_xml_for(layout: &Layout) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec<u8> cannot fail: the only io errors come from the sink.
-    if let Err(e) = write_document(&mut w) {
+    if let Err(e) = write_document(&mut w, layout) {
         unreachable!("writing XML into memory failed: {e}");
     }
     let mut text = String::from_utf8_lossy(&w.into_inner()).into_owned();

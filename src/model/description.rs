@@ -1,13 +1,14 @@
 //! What the model description says, independent of the FMI version: the model's identity,
-//! its default experiment, its capabilities and its model structure, all derived from the
-//! variable table. Each FMI adapter writes them in its version's XML
+//! its default experiment, its capabilities and its model structure, all derived from a
+//! layout (the variable table of a build). Each FMI adapter writes them in its version's XML
 //! ([`crate::fmi2::model_description`] for FMI 2.0).
 //!
 //! Model structure: every output is an initial unknown (being `initial="calculated"`), and at
 //! initialization it may depend on every parameter. Between communication points the outputs
 //! depend on the input `a0` only through the state, except the direct-feedthrough ones
 //! (`vehicle.a`, which passes `a0` through, the stop logic being a switch).
-use super::variables::{Causality, Start, Variable, Vr, VARIABLES};
+use super::layout::{Binding, Layout, Row};
+use super::variables::{Causality, Start};
 
 /// `modelIdentifier` of the Co-Simulation interface (the shared library's name).
 pub const MODEL_IDENTIFIER: &str = "VehicleBridge";
@@ -59,21 +60,29 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     directional_derivatives: false,
 };
 
-/// The outputs, in value-reference order.
-pub fn outputs() -> impl Iterator<Item = &'static Variable> {
-    VARIABLES
+/// The outputs of `layout` with their value references, in value-reference order.
+pub fn outputs(layout: &Layout) -> impl Iterator<Item = (usize, &Row)> {
+    layout
+        .rows
         .iter()
-        .filter(|v| v.spec.causality == Causality::Output)
+        .enumerate()
+        .filter(|(_, r)| r.causality == Causality::Output)
 }
 
-/// The inputs an output depends on directly at the same communication point (empty: only
-/// through the state).
-pub fn direct_dependencies(output: &Variable) -> &'static [Vr] {
-    if output.spec.feedthrough {
-        &[Vr::A0]
-    } else {
-        &[]
-    }
+/// The value references of the inputs an output depends on directly at the same
+/// communication point (empty: only through the state): a feedthrough output of a slot's
+/// motion depends on that slot's a0.
+pub fn direct_dependencies(layout: &Layout, output: &Row) -> Vec<usize> {
+    let slot = match output.binding {
+        Binding::Motion { slot, .. } if output.feedthrough => slot,
+        _ => return Vec::new(),
+    };
+    layout
+        .rows
+        .iter()
+        .position(|r| r.binding == Binding::SlotA0(slot))
+        .into_iter()
+        .collect()
 }
 
 /// A Real as written in the model description: Rust's shortest round-trip form (`40.0`,
@@ -95,15 +104,29 @@ pub fn start_text(start: Start) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::build::Build;
+    use super::super::layout::{default_layout, interned};
+    use super::super::variables::Vr;
     use super::*;
 
     #[test]
     fn only_vehicle_a_feeds_a0_through() {
-        let through: Vec<_> = outputs()
-            .filter(|v| !direct_dependencies(v).is_empty())
-            .map(|v| v.name)
+        let layout = default_layout();
+        let through: Vec<_> = outputs(layout)
+            .filter(|(_, r)| direct_dependencies(layout, r) == [Vr::A0 as usize])
+            .map(|(_, r)| r.name.as_str())
             .collect();
         assert_eq!(through, ["vehicle.a"]);
+        let slots = interned(Build::with_slots(2, 1, 1)).unwrap();
+        let a0 = |k| slots.by_name(&format!("vehicle[{k}].a0")).unwrap().0 as usize;
+        let through: Vec<_> = outputs(slots)
+            .map(|(_, r)| (r.name.as_str(), direct_dependencies(slots, r)))
+            .filter(|(_, d)| !d.is_empty())
+            .collect();
+        assert_eq!(
+            through,
+            [("vehicle[1].a", vec![a0(1)]), ("vehicle[2].a", vec![a0(2)])]
+        );
     }
 
     #[test]

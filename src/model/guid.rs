@@ -3,8 +3,9 @@
 //! `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. It changes whenever the table changes, so a
 //! modelDescription from another build is rejected at instantiation. (FMI 2.0 calls it
 //! `guid`; FMI 3.0 would write the same text as `instantiationToken`.)
+use super::layout::{default_layout, Layout};
 use super::units::UNITS;
-use super::variables::{Start, VARIABLES};
+use super::variables::Start;
 use std::fmt::Write;
 
 const FNV128_OFFSET: u128 = 0x6c62272e07bb014262b821756295c58d;
@@ -17,11 +18,15 @@ pub fn fnv1a_128(bytes: &[u8]) -> u128 {
     })
 }
 
-/// The canonical text the GUID hashes: one line per variable and per unit.
+/// The canonical text the default FMU's GUID hashes.
 pub fn table_fingerprint() -> String {
+    fingerprint_of(default_layout())
+}
+
+/// The canonical text the GUID of `layout` hashes: one line per variable and per unit.
+pub fn fingerprint_of(layout: &Layout) -> String {
     let mut s = String::new();
-    for v in VARIABLES {
-        let p = &v.spec;
+    for (vr, p) in layout.rows.iter().enumerate() {
         let start = match p.start {
             Start::Real(x) => format!("{:e}", x),
             Start::Integer(i) => i.to_string(),
@@ -32,8 +37,8 @@ pub fn table_fingerprint() -> String {
         let _ = writeln!(
             s,
             "{}|{}|{}|{}|{}|{}|{}|{}|{}",
-            v.vr as u32,
-            v.name,
+            vr,
+            p.name,
             p.ty.name(),
             p.causality.name(),
             p.variability.name(),
@@ -49,9 +54,14 @@ pub fn table_fingerprint() -> String {
     s
 }
 
-/// The GUID of this FMU, `{8-4-4-4-12}` lower-case hex.
+/// The GUID of the default FMU, `{8-4-4-4-12}` lower-case hex.
 pub fn guid() -> String {
-    let h = fnv1a_128(table_fingerprint().as_bytes());
+    guid_of(default_layout())
+}
+
+/// The GUID of the FMU of `layout`.
+pub fn guid_of(layout: &Layout) -> String {
+    let h = fnv1a_128(fingerprint_of(layout).as_bytes());
     let hex = format!("{h:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -72,6 +82,15 @@ mod tests {
         // Reference values of FNV-1a 128 (draft-eastlake-fnv test vectors).
         assert_eq!(fnv1a_128(b""), 0x6c62272e07bb014262b821756295c58d);
         assert_eq!(fnv1a_128(b"a"), 0xd228cb696f1a8caf78912b704e4a8964);
+    }
+
+    #[test]
+    fn builds_have_their_own_guids() {
+        use super::super::build::Build;
+        use super::super::layout::interned;
+        let one = guid_of(interned(Build::with_slots(1, 4, 4)).unwrap());
+        let two = guid_of(interned(Build::with_slots(2, 4, 4)).unwrap());
+        assert!(one != two && one != guid() && two != guid());
     }
 
     #[test]

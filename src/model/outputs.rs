@@ -23,7 +23,7 @@ pub fn effective_acceleration(speed: f64, a0: f64) -> f64 {
 /// What one output row reads, resolved against a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Reader {
-    /// Vehicle `slot`'s averaged motion.
+    /// Vehicle `slot`'s averaged motion (`slot`: the vehicle's index in the simulation).
     Motion { slot: usize, q: MotionQ },
     /// Vehicle `slot`'s channel (its acceleration when `acceleration`).
     Channel {
@@ -49,14 +49,30 @@ pub struct OutputPlan {
 }
 
 impl OutputPlan {
-    /// Resolves the output rows of `layout` against `sim`, built from `values`.
+    /// Resolves the output rows of the default FMU's `layout` (its one vehicle in slot 0)
+    /// against `sim`, built from `values`.
     pub fn new(layout: &Layout, sim: &Simulation, values: &Values) -> OutputPlan {
-        let slots = sim.config().vehicles.len();
-        let mut a0 = vec![None; slots];
+        OutputPlan::with_slots(layout, sim, values, &[Some(0)])
+    }
+
+    /// Resolves the output rows of `layout` against `sim`, built from `values`; `vehicle_of`
+    /// gives each slot's vehicle in the simulation (`None`: empty, its outputs read 0).
+    pub fn with_slots(
+        layout: &Layout,
+        sim: &Simulation,
+        values: &Values,
+        vehicle_of: &[Option<usize>],
+    ) -> OutputPlan {
+        let vehicle = |slot: usize| vehicle_of.get(slot).copied().flatten();
+        let mut a0 = vec![None; sim.config().vehicles.len()];
         let mut sensor_x = Vec::new();
         for (i, row) in layout.rows.iter().enumerate() {
             match row.binding {
-                Binding::SlotA0(k) if k < slots => a0[k] = Some(i),
+                Binding::SlotA0(k) => {
+                    if let Some(v) = vehicle(k) {
+                        a0[v] = Some(i);
+                    }
+                }
                 Binding::SensorX(s) => {
                     sensor_x.resize(sensor_x.len().max(s + 1), 0.0);
                     sensor_x[s] = values.real_at(i);
@@ -68,21 +84,25 @@ impl OutputPlan {
             .rows
             .iter()
             .map(|row| match &row.binding {
-                Binding::Motion { slot, q } if *slot < slots => {
-                    Some(Reader::Motion { slot: *slot, q: *q })
+                Binding::Motion { slot, q } => {
+                    Some(vehicle(*slot).map_or(Reader::Zero, |v| Reader::Motion { slot: v, q: *q }))
                 }
                 Binding::Channel {
                     slot,
                     channel,
                     acceleration,
-                } if *slot < slots => Some(sim.vehicle(*slot).model().channel_id(channel).map_or(
-                    Reader::Zero,
-                    |id| Reader::Channel {
-                        slot: *slot,
-                        id,
-                        acceleration: *acceleration,
-                    },
-                )),
+                } => Some(
+                    vehicle(*slot)
+                        .and_then(|v| {
+                            let id = sim.vehicle(v).model().channel_id(channel)?;
+                            Some(Reader::Channel {
+                                slot: v,
+                                id,
+                                acceleration: *acceleration,
+                            })
+                        })
+                        .unwrap_or(Reader::Zero),
+                ),
                 Binding::Sensor { sensor, q } => Some(Reader::Sensor {
                     x: sensor_x.get(*sensor).copied().unwrap_or(f64::NAN),
                     q: *q,
@@ -90,9 +110,7 @@ impl OutputPlan {
                 Binding::Pier { pier, q } if *pier < sim.pier_count() => {
                     Some(Reader::Pier { pier: *pier, q: *q })
                 }
-                Binding::Motion { .. } | Binding::Channel { .. } | Binding::Pier { .. } => {
-                    Some(Reader::Zero)
-                }
+                Binding::Pier { .. } => Some(Reader::Zero),
                 _ => None,
             })
             .collect();
@@ -186,6 +204,77 @@ mod tests {
         for v in VARIABLES {
             let mapped = plan.value(v.vr as usize, &sim, &values).is_some();
             assert_eq!(mapped, v.spec.causality == Causality::Output, "{}", v.name);
+        }
+    }
+
+    /// A slot build with the two-axle vehicle in slot 1 and the other slots empty reads, on
+    /// the same run (example 2, case 3's braking), what the default FMU's outputs read.
+    #[test]
+    fn slot_build_outputs_are_the_default_outputs() {
+        use super::super::build::Build;
+        use super::super::layout::{default_layout, interned};
+        use super::super::params::{build_config, build_config_for};
+        use super::super::values::Value;
+        use super::super::variables::Vr;
+        use vbi_physics::AccelerationInput;
+        let slot = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let at = |name: &str| slot.by_name(name).unwrap().0 as usize;
+        let mut sv = Values::for_layout(slot);
+        sv.set_at(at("vehicle[1].v0"), Value::Real(40.0));
+        sv.set_at(at("vehicle[1].a0"), Value::Real(-5.0));
+        let mut dv = Values::defaults();
+        dv.set(Vr::VehicleV0, Value::Real(40.0));
+        dv.set(Vr::A0, Value::Real(-5.0));
+        let (cfg, vehicle_of) = build_config_for(slot, &sv, None).unwrap();
+        assert_eq!(cfg, build_config(&dv, None).unwrap());
+        let mut sim = Simulation::new(cfg).unwrap();
+        let mut pairs: Vec<(String, String)> = [
+            ("vehicle.x", "vehicle[1].x"),
+            ("vehicle.v", "vehicle[1].v"),
+            ("vehicle.a", "vehicle[1].a"),
+            ("vehicle.v3", "vehicle[1].body.w"),
+            ("vehicle.phi", "vehicle[1].body.pitch"),
+            ("contact.R1", "vehicle[1].axle[1].R"),
+            ("contact.R2", "vehicle[1].axle[2].R"),
+            ("contact.R1x", "vehicle[1].axle[1].Rx"),
+            ("contact.R2x", "vehicle[1].axle[2].Rx"),
+        ]
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+        for s in 1..=4 {
+            for q in ["w", "u", "a", "M"] {
+                pairs.push((format!("sensor[{s}].{q}"), format!("sensor[{s}].{q}")));
+            }
+        }
+        for p in 1..=4 {
+            for q in ["V", "M"] {
+                pairs.push((format!("pier[{p}].{q}"), format!("pier[{p}].{q}")));
+            }
+        }
+        let default = default_layout();
+        for step in 0..300 {
+            if step > 0 {
+                sim.step(1e-2, &[AccelerationInput::held(-5.0)]).unwrap();
+            }
+            let dp = OutputPlan::new(default, &sim, &dv);
+            let sp = OutputPlan::with_slots(slot, &sim, &sv, &vehicle_of);
+            for (d, s) in &pairs {
+                let dvr = default.by_name(d).unwrap().0 as usize;
+                let a = dp.value(dvr, &sim, &dv).unwrap();
+                let b = sp.value(at(s), &sim, &sv).unwrap();
+                assert_eq!(a.to_bits(), b.to_bits(), "{d} vs {s} at step {step}");
+                assert_eq!(dp.kin(dvr, &sim), sp.kin(at(s), &sim), "{d} vs {s}");
+            }
+            for empty in [
+                "vehicle[2].x",
+                "vehicle[3].axle[1].R",
+                "vehicle[1].axle[3].Rx",
+            ] {
+                assert_eq!(sp.value(at(empty), &sim, &sv), Some(0.0), "{empty}");
+            }
+            let base = sim.pier_base(1).axial;
+            assert_eq!(sp.value(at("pier[2].N"), &sim, &sv), Some(base));
         }
     }
 

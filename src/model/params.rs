@@ -241,8 +241,8 @@ fn slot_kind(row: &'static str, name: &str) -> Result<Option<VehicleKind>, Model
 }
 
 /// Builds and validates the simulation configuration of `layout` from the parameter values:
-/// one loop over the parameter rows, each applied through its binding. Also gives the slot
-/// of each vehicle of the configuration (empty slots have none).
+/// one loop over the parameter rows, each applied through its binding. Also gives, per slot,
+/// the index of its vehicle in the configuration (`None` for an empty slot).
 ///
 /// A slot's kind starts from its own defaults; a kind parameter row whose value is its start
 /// value leaves the kind's default (rows shared by several kinds start at the first kind's).
@@ -314,7 +314,13 @@ pub fn build_config_for(
         .map_err(|e| physics_err(layout, &slot_of, e))?;
     check_sensors(layout, values, cfg.bridge.deck_length())?;
     cfg.roughness = road(layout, values, resources, &cfg)?;
-    Ok((cfg, slot_of))
+    let mut vehicle_of = vec![None; slots];
+    for (i, k) in slot_of.iter().enumerate() {
+        if let Some(k) = *k {
+            vehicle_of[k] = Some(i);
+        }
+    }
+    Ok((cfg, vehicle_of))
 }
 
 #[cfg(test)]
@@ -360,7 +366,7 @@ mod tests {
         let values = Values::for_layout(layout);
         let (cfg, slots) = build_config_for(layout, &values, None).unwrap();
         assert_eq!(cfg, SimulationConfig::paper_example2());
-        assert_eq!(slots, [Some(0)]);
+        assert_eq!(slots, [Some(0), None, None]);
     }
 
     #[test]
@@ -381,7 +387,7 @@ mod tests {
         set(&mut v, "vehicle[3].m3", Value::Real(800.0));
         set(&mut v, "vehicle[3].x0", Value::Real(-30.0));
         let (cfg, slots) = build_config_for(layout, &v, None).unwrap();
-        assert_eq!(slots, [Some(0), Some(2)]);
+        assert_eq!(slots, [Some(0), None, Some(1)]);
         assert_eq!(cfg.vehicles[1].kind.name(), "three_axle");
         assert_eq!(cfg.vehicles[1].kind.param("m3"), Some(800.0));
         assert_eq!(cfg.vehicles[1].x0, -30.0);
