@@ -8,7 +8,7 @@
 //! depend on the input `a0` only through the state, except the direct-feedthrough ones
 //! (`vehicle.a`, which passes `a0` through, the stop logic being a switch).
 use super::layout::{Binding, Layout, Row};
-use super::variables::{Causality, Start};
+use super::variables::Start;
 
 /// `modelIdentifier` of the Co-Simulation interface (the shared library's name).
 pub const MODEL_IDENTIFIER: &str = "VehicleBridge";
@@ -62,11 +62,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
 
 /// The outputs of `layout` with their value references, in value-reference order.
 pub fn outputs(layout: &Layout) -> impl Iterator<Item = (usize, &Row)> {
-    layout
-        .rows
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.causality == Causality::Output)
+    super::layout::outputs_of(layout)
 }
 
 /// The value references of the inputs an output depends on directly at the same

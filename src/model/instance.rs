@@ -18,13 +18,14 @@
 use super::error::ModelError;
 use super::fmu_state::Snapshot;
 use super::layout::default_layout;
+use super::layout::{Binding, Layout, Row};
 use super::lifecycle::Phase;
 use super::logging::{Level, LogCategory, LogSettings, Message};
 use super::outputs::OutputPlan;
-use super::params::build_config;
+use super::params::build_config_for;
 use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
-use super::variables::{Causality, VarType, Vr};
+use super::variables::{Causality, VarType};
 use std::path::PathBuf;
 use vbi_physics::{AccelerationInput, Simulation};
 
@@ -41,6 +42,12 @@ pub struct Instance {
     values: Values,
     sim: Option<Simulation>,
     sim_values: Option<Values>,
+    /// The variable table of this FMU's build.
+    layout: &'static Layout,
+    /// Per slot, its vehicle's index in the simulation (`None`: empty), with the simulation.
+    vehicle_of: Vec<Option<usize>>,
+    /// Per vehicle of the simulation, its a0 input of the next step (filled in each step).
+    inputs: Vec<AccelerationInput>,
     /// The output rows resolved against `sim` (built with it).
     plan: Option<OutputPlan>,
     time: f64,
@@ -58,11 +65,24 @@ impl Instance {
     /// FMU's resources folder; an unusable one is reported as a warning: it matters only for
     /// a relative `road.profileFile`.
     pub fn new(name: &str, resource_location: Option<&str>, logging_on: bool) -> Instance {
+        Instance::with_layout(name, resource_location, logging_on, default_layout())
+    }
+
+    /// A new instance of the FMU of `layout` (see [`Instance::new`]).
+    pub fn with_layout(
+        name: &str,
+        resource_location: Option<&str>,
+        logging_on: bool,
+        layout: &'static Layout,
+    ) -> Instance {
         let mut inst = Instance {
+            layout,
+            vehicle_of: Vec::new(),
+            inputs: Vec::new(),
             name: name.to_string(),
             resources: None,
             phase: Phase::Instantiated,
-            values: Values::defaults(),
+            values: Values::for_layout(layout),
             sim: None,
             sim_values: None,
             plan: None,
@@ -192,7 +212,7 @@ impl Instance {
 
     /// Back to phase `Instantiated` with the start values (logging settings kept).
     pub fn reset(&mut self) -> Result<(), ModelError> {
-        self.values = Values::defaults();
+        self.values = Values::for_layout(self.layout);
         self.uninstall();
         self.time = 0.0;
         self.start_time = 0.0;
@@ -206,9 +226,13 @@ impl Instance {
         Ok(())
     }
 
-    /// Takes `sim`, built from `values`, with its output plan.
-    fn install(&mut self, sim: Simulation, values: Values) {
-        self.plan = Some(OutputPlan::new(default_layout(), &sim, &values));
+    /// Takes `sim`, built from `values` with its slots' vehicles `vehicle_of`, with its
+    /// output plan and its inputs.
+    fn install(&mut self, sim: Simulation, values: Values, vehicle_of: Vec<Option<usize>>) {
+        let plan = OutputPlan::with_slots(self.layout, &sim, &values, &vehicle_of);
+        self.inputs = vec![AccelerationInput::held(0.0); sim.config().vehicles.len()];
+        self.plan = Some(plan);
+        self.vehicle_of = vehicle_of;
         self.sim = Some(sim);
         self.sim_values = Some(values);
     }
@@ -218,17 +242,22 @@ impl Instance {
         self.sim = None;
         self.sim_values = None;
         self.plan = None;
+        self.vehicle_of.clear();
+        self.inputs.clear();
     }
 
     fn ensure_simulation(&mut self) -> Result<(), ModelError> {
-        let fresh = matches!(&self.sim_values, Some(v) if v.same_parameters(&self.values));
+        let layout = self.layout;
+        let fresh =
+            matches!(&self.sim_values, Some(v) if v.same_parameters_in(layout, &self.values));
         if self.sim.is_some() && fresh {
             return Ok(());
         }
-        let config = build_config(&self.values, self.resources.as_deref())?;
+        let (config, vehicle_of) =
+            build_config_for(self.layout, &self.values, self.resources.as_deref())?;
         let sim = Simulation::new(config)?;
         let counters = sim.counters();
-        self.install(sim, self.values.clone());
+        self.install(sim, self.values.clone(), vehicle_of);
         self.note(LogCategory::Events, Level::Ok, || {
             "simulation built from the parameters".into()
         });
@@ -241,25 +270,29 @@ impl Instance {
         Ok(())
     }
 
-    fn lookup(vr: u32, ty: VarType) -> Result<Vr, ModelError> {
-        let v = Vr::try_from(vr).map_err(|vr| ModelError::UnknownValueReference { vr, ty })?;
-        let actual = v.variable().spec.ty;
-        if actual != ty {
+    /// The row of value reference `vr`, checked to be of type `ty`.
+    fn lookup(&self, vr: u32, ty: VarType) -> Result<(usize, &'static Row), ModelError> {
+        let layout = self.layout;
+        let row = layout
+            .rows
+            .get(vr as usize)
+            .ok_or(ModelError::UnknownValueReference { vr, ty })?;
+        if row.ty != ty {
             return Err(ModelError::WrongType {
-                name: v.name(),
+                name: &row.name,
                 requested: ty,
-                actual,
+                actual: row.ty,
             });
         }
-        Ok(v)
+        Ok((vr as usize, row))
     }
 
     /// The value of one Real variable; an output read before the simulation exists builds it
     /// (its t = 0 value for the current parameters).
     pub fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
-        let v = Self::lookup(vr, VarType::Real)?;
-        if v.variable().spec.causality != Causality::Output {
-            return Ok(self.values.real(v));
+        let (v, row) = self.lookup(vr, VarType::Real)?;
+        if row.causality != Causality::Output {
+            return Ok(self.values.real_at(v));
         }
         if self.sim.is_none() || self.phase.parameters_settable() {
             // Outputs before initialization ends (also in Error reached before it): their
@@ -269,28 +302,31 @@ impl Instance {
         let (Some(sim), Some(plan)) = (self.sim.as_ref(), self.plan.as_ref()) else {
             return Err(ModelError::NoSimulation);
         };
-        plan.value(v as usize, sim, &self.values)
+        plan.value(v, sim, &self.values)
             .ok_or(ModelError::NoSimulation)
     }
 
     /// The value of one Integer variable.
     pub fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        Self::lookup(vr, VarType::Integer).map(|v| self.values.integer(v))
+        self.lookup(vr, VarType::Integer)
+            .map(|(v, _)| self.values.integer_at(v))
     }
 
     /// The value of one Boolean variable.
     pub fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        Self::lookup(vr, VarType::Boolean).map(|v| self.values.boolean(v))
+        self.lookup(vr, VarType::Boolean)
+            .map(|(v, _)| self.values.boolean_at(v))
     }
 
     /// The value of one String variable.
     pub fn get_string(&self, vr: u32) -> Result<&str, ModelError> {
-        Self::lookup(vr, VarType::String).map(|v| self.values.string(v))
+        self.lookup(vr, VarType::String)
+            .map(|(v, _)| self.values.string_at(v))
     }
 
-    fn settable(&self, v: Vr) -> Result<(), ModelError> {
-        let name = v.name();
-        match v.variable().spec.causality {
+    fn settable(&self, row: &'static Row) -> Result<(), ModelError> {
+        let name = row.name.as_str();
+        match row.causality {
             Causality::Output => Err(ModelError::NotSettable {
                 name,
                 reason: "it is an output",
@@ -306,17 +342,17 @@ impl Instance {
     }
 
     fn set(&mut self, vr: u32, ty: VarType, value: Value) -> Result<(), ModelError> {
-        let v = Self::lookup(vr, ty)?;
-        self.settable(v)?;
+        let (v, row) = self.lookup(vr, ty)?;
+        self.settable(row)?;
         if let Value::Real(x) = value {
             if !x.is_finite() {
                 return Err(ModelError::NotFinite {
-                    name: v.name(),
+                    name: &row.name,
                     value: x,
                 });
             }
         }
-        self.values.set(v, value);
+        self.values.set_at(v, value);
         Ok(())
     }
 
@@ -349,9 +385,14 @@ impl Instance {
         value: f64,
     ) -> Result<(), ModelError> {
         let arg = |reason: String| ModelError::Argument { reason };
-        let v = Self::lookup(vr, VarType::Real)?;
-        if v != Vr::A0 {
-            return Err(arg(format!("{} is not a Real input", v.name())));
+        let (_, row) = self.lookup(vr, VarType::Real)?;
+        if row.binding != Binding::SlotA0(0) {
+            let only = if row.causality == Causality::Input {
+                " with a derivative (only the first vehicle's a0 takes one)"
+            } else {
+                ""
+            };
+            return Err(arg(format!("{} is not a Real input{only}", row.name)));
         }
         if order != 1 {
             return Err(arg(format!("order {order} of a0: only order 1 is used (a0 is extrapolated linearly over the step)")));
@@ -372,17 +413,17 @@ impl Instance {
     /// [`Instance::get_real`].
     pub fn output_derivative(&mut self, vr: u32, order: i32) -> Result<f64, ModelError> {
         let arg = |reason: String| ModelError::Argument { reason };
-        let v = Self::lookup(vr, VarType::Real)?;
+        let (v, row) = self.lookup(vr, VarType::Real)?;
         if self.sim.is_none() {
             self.ensure_simulation()?;
         }
         let (Some(sim), Some(plan)) = (self.sim.as_ref(), self.plan.as_ref()) else {
             return Err(ModelError::NoSimulation);
         };
-        let kin = plan.kin(v as usize, sim).ok_or_else(|| {
+        let kin = plan.kin(v, sim).ok_or_else(|| {
             arg(format!(
                 "{} has no output derivatives (only displacement outputs do)",
-                v.name()
+                row.name
             ))
         })?;
         match order {
@@ -390,7 +431,7 @@ impl Instance {
             2 => Ok(kin.a),
             _ => Err(arg(format!(
                 "order {order} of {}: only orders 1 and 2 are provided",
-                v.name()
+                row.name
             ))),
         }
     }
@@ -428,14 +469,18 @@ impl Instance {
                 )));
             }
         }
-        let input = AccelerationInput {
-            a0: self.values.real(Vr::A0),
-            slope: self.a0_slope,
-        };
+        let plan = self.plan.as_ref().ok_or(ModelError::NoSimulation)?;
+        let first = self.vehicle_of.first().copied().flatten();
+        for (k, input) in self.inputs.iter_mut().enumerate() {
+            *input = AccelerationInput {
+                a0: plan.a0_of(k, &self.values),
+                slope: if first == Some(k) { self.a0_slope } else { 0.0 },
+            };
+        }
         self.a0_slope = 0.0;
         if h >= TIME_TOLERANCE * dt {
             let sim = self.sim.as_mut().ok_or(ModelError::NoSimulation)?;
-            sim.step(h, &[input])?;
+            sim.step(h, &self.inputs)?;
         }
         self.time = t + h;
         self.last_successful_time = self.time;
@@ -487,17 +532,19 @@ impl Instance {
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), ModelError> {
         match &snap.physics {
             Some(state) => {
-                let reuse = matches!(&self.sim_values, Some(v) if v.same_parameters(&snap.values));
+                let layout = self.layout;
+                let reuse = matches!(&self.sim_values, Some(v) if v.same_parameters_in(layout, &snap.values));
                 match self.sim.as_mut() {
                     // Simulation::restore checks everything before it changes anything.
                     Some(sim) if reuse => sim.restore(state)?,
                     _ => {
                         // Built and restored aside: a snapshot that fails to restore leaves
                         // the instance's simulation and its parameters as they were.
-                        let config = build_config(&snap.values, self.resources.as_deref())?;
+                        let (config, vehicle_of) =
+                            build_config_for(self.layout, &snap.values, self.resources.as_deref())?;
                         let mut sim = Simulation::new(config)?;
                         sim.restore(state)?;
-                        self.install(sim, snap.values.clone());
+                        self.install(sim, snap.values.clone(), vehicle_of);
                     }
                 }
             }
@@ -516,6 +563,7 @@ impl Instance {
 
 #[cfg(test)]
 mod tests {
+    use super::super::variables::Vr;
     use super::*;
 
     fn _instances_are_send() {
@@ -569,5 +617,65 @@ mod tests {
         let mut i = ready();
         i.set_real(Vr::A0 as u32, 1.5).unwrap();
         assert_eq!(i.get_real(Vr::VehicleA as u32).unwrap(), 1.5);
+    }
+
+    /// Example 2, case 3 (v0 = 40 m/s, a0 = -5 m/s2 until v = 30 m/s, then 0) run by the
+    /// default FMU and by a slot build with two_axle in slot 1 and the other slots empty: every
+    /// output of the default FMU equals its slot build counterpart to 1e-9 of its peak.
+    #[test]
+    fn slot_build_instance_runs_the_default_fmu() {
+        use super::super::build::Build;
+        use super::super::layout::{default_to_slot_outputs, interned};
+        let layout = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let vr = |name: &str| layout.by_name(name).unwrap().0;
+        let pairs: Vec<(u32, u32)> = default_to_slot_outputs(layout)
+            .into_iter()
+            .map(|(d, s)| (d as u32, s as u32))
+            .collect();
+        let mut d = Instance::new("d", None, false);
+        let mut s = Instance::with_layout("s", None, false, layout);
+        d.set_real(Vr::VehicleV0 as u32, 40.0).unwrap();
+        s.set_real(vr("vehicle[1].v0"), 40.0).unwrap();
+        for i in [&mut d, &mut s] {
+            i.setup_experiment(0.0, None).unwrap();
+            i.enter_initialization_mode().unwrap();
+            i.exit_initialization_mode().unwrap();
+        }
+        let (a0_d, a0_s) = (Vr::A0 as u32, vr("vehicle[1].a0"));
+        let mut peaks = vec![0.0f64; pairs.len()];
+        let mut worst = vec![0.0f64; pairs.len()];
+        let h = 0.005;
+        for step in 0..900 {
+            let a0 = if d.get_real(Vr::VehicleV as u32).unwrap() > 30.0 {
+                -5.0
+            } else {
+                0.0
+            };
+            d.set_real(a0_d, a0).unwrap();
+            s.set_real(a0_s, a0).unwrap();
+            for (k, &(a, b)) in pairs.iter().enumerate() {
+                let (x, y) = (d.get_real(a).unwrap(), s.get_real(b).unwrap());
+                peaks[k] = peaks[k].max(x.abs());
+                worst[k] = worst[k].max((x - y).abs());
+            }
+            let t = step as f64 * h;
+            d.do_step(t, h).unwrap();
+            s.do_step(t, h).unwrap();
+        }
+        for (k, &(a, _)) in pairs.iter().enumerate() {
+            let name = &default_layout().rows[a as usize].name;
+            assert!(
+                worst[k] <= 1e-9 * peaks[k],
+                "{name}: {} of peak {}",
+                worst[k],
+                peaks[k]
+            );
+        }
+        assert!(peaks[0] > 120.0, "the vehicle crossed the deck");
+        // The empty slots read 0, and a bad slot value is named.
+        assert_eq!(s.get_real(vr("vehicle[2].x")).unwrap(), 0.0);
+        assert_eq!(s.get_real(vr("vehicle[3].axle[1].R")).unwrap(), 0.0);
+        let msg = s.set_real(vr("vehicle[2].x"), 1.0).unwrap_err().to_string();
+        assert!(msg.contains("vehicle[2].x"), "{msg}");
     }
 }

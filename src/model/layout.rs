@@ -843,6 +843,40 @@ pub fn interned(build: Build) -> Result<&'static Layout, BuildError> {
     Ok(layout)
 }
 
+/// The value references of each default FMU output and of its counterpart in `slots` (a slot
+/// build): `vehicle.*` and `contact.*` to slot 1's outputs, the sensors and piers to
+/// themselves; the default outputs without one (`vehicle.a3`, the wheels' DOFs) left out.
+pub fn default_to_slot_outputs(slots: &Layout) -> Vec<(usize, usize)> {
+    let counterpart = |name: &str| -> Option<String> {
+        let slot1 = |c: &str| Some(format!("vehicle[1].{c}"));
+        match name {
+            "vehicle.x" | "vehicle.v" | "vehicle.a" => slot1(&name[8..]),
+            "vehicle.v3" => slot1("body.w"),
+            "vehicle.phi" => slot1("body.pitch"),
+            _ => CONTRACT_CHANNELS
+                .iter()
+                .find(|c| c.0 == name && c.1.starts_with("axle["))
+                .and_then(|c| slot1(c.1))
+                .or_else(|| (!name.starts_with("vehicle")).then(|| name.to_string())),
+        }
+    };
+    outputs_of(default_layout())
+        .filter_map(|(i, row)| {
+            let other = slots.by_name(&counterpart(&row.name)?)?.0 as usize;
+            Some((i, other))
+        })
+        .collect()
+}
+
+/// The outputs of `layout` with their value references, in value-reference order.
+pub fn outputs_of(layout: &Layout) -> impl Iterator<Item = (usize, &Row)> {
+    layout
+        .rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.causality == Causality::Output)
+}
+
 /// The default FMU's layout, generated once.
 pub fn default_layout() -> &'static Layout {
     static DEFAULT: LazyLock<Layout> = LazyLock::new(Layout::default_fmu);
@@ -1343,6 +1377,30 @@ mod tests {
             for ch in ["body.w", "body.pitch", "axle[1].R", "axle[1].Rx"] {
                 assert!(model.channel_id(ch).is_some(), "{name}: {ch}");
             }
+        }
+    }
+
+    #[test]
+    fn default_outputs_have_their_slot_counterparts() {
+        let slots = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let pairs = default_to_slot_outputs(slots);
+        let name = |l: &Layout, i: usize| l.rows[i].name.clone();
+        let named: Vec<(String, String)> = pairs
+            .iter()
+            .map(|&(d, s)| (name(default_layout(), d), name(slots, s)))
+            .collect();
+        assert_eq!(named.len(), 9 + 16 + 8);
+        for (d, s) in [
+            ("vehicle.x", "vehicle[1].x"),
+            ("vehicle.a", "vehicle[1].a"),
+            ("vehicle.v3", "vehicle[1].body.w"),
+            ("vehicle.phi", "vehicle[1].body.pitch"),
+            ("contact.R1", "vehicle[1].axle[1].R"),
+            ("contact.R2x", "vehicle[1].axle[2].Rx"),
+            ("sensor[4].M", "sensor[4].M"),
+            ("pier[3].V", "pier[3].V"),
+        ] {
+            assert!(named.contains(&(d.into(), s.into())), "{d}");
         }
     }
 

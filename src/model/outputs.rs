@@ -117,6 +117,15 @@ impl OutputPlan {
         OutputPlan { readers, a0 }
     }
 
+    /// The a0 input of vehicle `k` of the simulation (0 if its slot has no a0 row).
+    pub fn a0_of(&self, k: usize, values: &Values) -> f64 {
+        self.a0
+            .get(k)
+            .copied()
+            .flatten()
+            .map_or(0.0, |i| values.real_at(i))
+    }
+
     fn reader(&self, vr: usize) -> Option<Reader> {
         self.readers.get(vr).copied().flatten()
     }
@@ -150,10 +159,7 @@ impl OutputPlan {
                 match q {
                     MotionQ::X => m.d,
                     MotionQ::V => m.v,
-                    MotionQ::A => {
-                        let a0 = self.a0[slot].map_or(0.0, |i| values.real_at(i));
-                        effective_acceleration(m.v, a0)
-                    }
+                    MotionQ::A => effective_acceleration(m.v, self.a0_of(slot, values)),
                 }
             }
             Reader::Channel {
@@ -212,7 +218,7 @@ mod tests {
     #[test]
     fn slot_build_outputs_are_the_default_outputs() {
         use super::super::build::Build;
-        use super::super::layout::{default_layout, interned};
+        use super::super::layout::{default_layout, default_to_slot_outputs, interned};
         use super::super::params::{build_config, build_config_for};
         use super::super::values::Value;
         use super::super::variables::Vr;
@@ -228,30 +234,7 @@ mod tests {
         let (cfg, vehicle_of) = build_config_for(slot, &sv, None).unwrap();
         assert_eq!(cfg, build_config(&dv, None).unwrap());
         let mut sim = Simulation::new(cfg).unwrap();
-        let mut pairs: Vec<(String, String)> = [
-            ("vehicle.x", "vehicle[1].x"),
-            ("vehicle.v", "vehicle[1].v"),
-            ("vehicle.a", "vehicle[1].a"),
-            ("vehicle.v3", "vehicle[1].body.w"),
-            ("vehicle.phi", "vehicle[1].body.pitch"),
-            ("contact.R1", "vehicle[1].axle[1].R"),
-            ("contact.R2", "vehicle[1].axle[2].R"),
-            ("contact.R1x", "vehicle[1].axle[1].Rx"),
-            ("contact.R2x", "vehicle[1].axle[2].Rx"),
-        ]
-        .iter()
-        .map(|(a, b)| (a.to_string(), b.to_string()))
-        .collect();
-        for s in 1..=4 {
-            for q in ["w", "u", "a", "M"] {
-                pairs.push((format!("sensor[{s}].{q}"), format!("sensor[{s}].{q}")));
-            }
-        }
-        for p in 1..=4 {
-            for q in ["V", "M"] {
-                pairs.push((format!("pier[{p}].{q}"), format!("pier[{p}].{q}")));
-            }
-        }
+        let pairs = default_to_slot_outputs(slot);
         let default = default_layout();
         for step in 0..300 {
             if step > 0 {
@@ -259,12 +242,12 @@ mod tests {
             }
             let dp = OutputPlan::new(default, &sim, &dv);
             let sp = OutputPlan::with_slots(slot, &sim, &sv, &vehicle_of);
-            for (d, s) in &pairs {
-                let dvr = default.by_name(d).unwrap().0 as usize;
-                let a = dp.value(dvr, &sim, &dv).unwrap();
-                let b = sp.value(at(s), &sim, &sv).unwrap();
-                assert_eq!(a.to_bits(), b.to_bits(), "{d} vs {s} at step {step}");
-                assert_eq!(dp.kin(dvr, &sim), sp.kin(at(s), &sim), "{d} vs {s}");
+            for &(d, s) in &pairs {
+                let a = dp.value(d, &sim, &dv).unwrap();
+                let b = sp.value(s, &sim, &sv).unwrap();
+                let name = &default.rows[d].name;
+                assert_eq!(a.to_bits(), b.to_bits(), "{name} at step {step}");
+                assert_eq!(dp.kin(d, &sim), sp.kin(s, &sim), "{name}");
             }
             for empty in [
                 "vehicle[2].x",

@@ -1,7 +1,7 @@
 //! The current values of the settable variables (parameters and the input), indexed by value
 //! reference. Outputs have no slot value: they are computed from the simulation.
 use super::layout::Layout;
-use super::variables::{Start, Vr, VARIABLES};
+use super::variables::{Causality, Start, Vr, VARIABLES};
 
 /// One stored value.
 #[derive(Debug, Clone, PartialEq)]
@@ -151,6 +151,17 @@ impl Values {
             Value::String(s) => s,
             _ => "",
         }
+    }
+
+    /// Whether the parameters of `layout` (everything but its inputs and outputs) are equal.
+    pub fn same_parameters_in(&self, layout: &Layout, other: &Values) -> bool {
+        self.0.len() == other.0.len()
+            && self
+                .0
+                .iter()
+                .zip(&other.0)
+                .zip(&layout.rows)
+                .all(|((a, b), row)| row.causality == Causality::Input || a == b)
     }
 
     /// Whether the parameters (everything but the input `a0` and the outputs) are equal.
