@@ -18,6 +18,7 @@
 //! 1 Integer i32, 2 Boolean u8, 3 String u32 length + UTF-8, 4 computed); physics flag (u8),
 //! then physics length (u64) and `State::encode` bytes.
 use super::error::ModelError;
+use super::layout::{default_layout, Layout};
 use super::lifecycle::Phase;
 use super::values::{Value, Values};
 use vbi_physics::State;
@@ -133,6 +134,16 @@ impl Snapshot {
     /// Parses bytes written by [`Snapshot::serialize`]; rejects foreign, truncated, corrupt
     /// or other-version bytes with a reason.
     pub fn deserialize(bytes: &[u8], guid: &str) -> Result<Snapshot, ModelError> {
+        Snapshot::deserialize_in(bytes, guid, default_layout())
+    }
+
+    /// [`Snapshot::deserialize`] for the FMU of `layout` (its values checked against the
+    /// layout's rows).
+    pub fn deserialize_in(
+        bytes: &[u8],
+        guid: &str,
+        layout: &Layout,
+    ) -> Result<Snapshot, ModelError> {
         if bytes.len() < HEADER_LEN {
             return Err(corrupt(format!(
                 "{} bytes is shorter than the {HEADER_LEN}-byte header (truncated?)",
@@ -174,7 +185,7 @@ impl Snapshot {
             bytes: payload,
             pos: 0,
         };
-        let snap = r.snapshot()?;
+        let snap = r.snapshot(layout)?;
         if r.pos != payload.len() {
             return Err(corrupt("trailing bytes after the payload"));
         }
@@ -234,7 +245,7 @@ impl<'a> Reader<'a> {
         })
     }
 
-    fn snapshot(&mut self) -> Result<Snapshot, ModelError> {
+    fn snapshot(&mut self, layout: &Layout) -> Result<Snapshot, ModelError> {
         let code = self.u8()?;
         // A snapshot can only be taken in a phase the master can continue from: a forged one
         // claiming fatal (or, in format 1's numbering, startAndEnd or stepInProgress) would
@@ -253,7 +264,7 @@ impl<'a> Reader<'a> {
         let values = (0..n)
             .map(|_| self.value())
             .collect::<Result<Vec<_>, _>>()?;
-        let values = Values::from_vec(values)
+        let values = Values::from_vec_in(values, layout)
             .ok_or_else(|| corrupt("the values do not match the variable table"))?;
         let physics = match self.u8()? {
             0 => None,
@@ -295,6 +306,21 @@ mod tests {
     }
 
     const G: &str = "{01234567-89ab-cdef-0123-456789abcdef}";
+
+    #[test]
+    fn slot_build_states_round_trip_against_their_layout() {
+        use super::super::build::Build;
+        use super::super::layout::interned;
+        let layout = interned(Build::with_slots(2, 3, 2)).unwrap();
+        let s = Snapshot {
+            values: Values::for_layout(layout),
+            ..snap()
+        };
+        let bytes = s.serialize(G);
+        assert_eq!(Snapshot::deserialize_in(&bytes, G, layout).unwrap(), s);
+        let msg = Snapshot::deserialize(&bytes, G).unwrap_err().to_string();
+        assert!(msg.contains("variable table"), "{msg}");
+    }
 
     #[test]
     fn round_trip() {

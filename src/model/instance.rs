@@ -107,6 +107,11 @@ impl Instance {
         inst
     }
 
+    /// The variable table of this instance's build.
+    pub fn layout(&self) -> &'static Layout {
+        self.layout
+    }
+
     /// The instance name given at instantiation.
     pub fn name(&self) -> &str {
         &self.name

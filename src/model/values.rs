@@ -1,6 +1,6 @@
 //! The current values of the settable variables (parameters and the input), indexed by value
 //! reference. Outputs have no slot value: they are computed from the simulation.
-use super::layout::Layout;
+use super::layout::{default_layout, Layout};
 use super::variables::{Causality, Start, Vr, VARIABLES};
 
 /// One stored value.
@@ -71,10 +71,15 @@ impl Values {
     /// Builds from a list (used by FMU-state deserialization); `None` when the list does not
     /// match the table in length or types.
     pub fn from_vec(values: Vec<Value>) -> Option<Self> {
-        let fits = values.len() == VARIABLES.len()
-            && values.iter().zip(VARIABLES).all(|(v, d)| {
-                std::mem::discriminant(v)
-                    == std::mem::discriminant(&Value::from_start(d.spec.start))
+        Values::from_vec_in(values, default_layout())
+    }
+
+    /// Builds from a list; `None` when the list does not match `layout`'s rows in length or
+    /// types.
+    pub fn from_vec_in(values: Vec<Value>, layout: &Layout) -> Option<Self> {
+        let fits = values.len() == layout.rows.len()
+            && values.iter().zip(&layout.rows).all(|(v, r)| {
+                std::mem::discriminant(v) == std::mem::discriminant(&Value::from_start(r.start))
             });
         fits.then_some(Values(values))
     }
