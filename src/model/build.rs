@@ -130,6 +130,48 @@ impl Build {
     }
 }
 
+impl Build {
+    /// The build of command-line options `--vehicles N --sensors M [--axles J] [--piers P]`
+    /// (those of `scripts/build_fmu.py`): no `--vehicles` is the default FMU (then only
+    /// `--sensors 4 --piers 4` are its own values); with it, sensors and piers default to 4
+    /// and axles to 8. The other arguments are returned in order.
+    pub fn from_args(args: &[String]) -> Result<(Build, Vec<String>), String> {
+        let mut counts: [Option<usize>; 4] = [None; 4];
+        let keys = ["--vehicles", "--sensors", "--axles", "--piers"];
+        let mut rest = Vec::new();
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            match keys.iter().position(|k| k == a) {
+                Some(i) => {
+                    let v = it.next().ok_or_else(|| format!("{a} needs a count"))?;
+                    let n = v
+                        .parse::<usize>()
+                        .map_err(|_| format!("{a} {v}: not a count"))?;
+                    counts[i] = Some(n);
+                }
+                None => rest.push(a.clone()),
+            }
+        }
+        let [vehicles, sensors, axles, piers] = counts;
+        let build = match vehicles {
+            None => Build {
+                sensors: sensors.unwrap_or(4),
+                piers: piers.unwrap_or(4),
+                axles: axles.unwrap_or(2),
+                slots: None,
+            },
+            Some(n) => Build {
+                slots: Some(n),
+                sensors: sensors.unwrap_or(4),
+                piers: piers.unwrap_or(4),
+                axles: axles.unwrap_or(8),
+            },
+        };
+        build.check().map_err(|e| e.to_string())?;
+        Ok((build, rest))
+    }
+}
+
 impl Default for Build {
     fn default() -> Self {
         Build::default_fmu()
@@ -139,6 +181,24 @@ impl Default for Build {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn builds_from_command_line_options() {
+        let args = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
+        assert_eq!(
+            Build::from_args(&args("out.xml")),
+            Ok((Build::default_fmu(), args("out.xml")))
+        );
+        assert_eq!(
+            Build::from_args(&args("--vehicles 3 --sensors 6 x --piers 11")),
+            Ok((Build::with_slots(3, 6, 11), args("x")))
+        );
+        let (b, _) = Build::from_args(&args("--vehicles 2 --axles 40")).unwrap();
+        assert_eq!((b.slots, b.axles, b.sensors), (Some(2), 40, 4));
+        for bad in ["--vehicles", "--vehicles two", "--vehicles 0", "--axles 3"] {
+            assert!(Build::from_args(&args(bad)).is_err(), "{bad}");
+        }
+    }
 
     #[test]
     fn default_build_is_valid_and_counts_are_checked() {
