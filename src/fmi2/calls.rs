@@ -13,9 +13,13 @@ use super::ffi_util::{list, slice, slice_mut, string, write};
 use super::guard::{into_component, Component, StateBox, STATE_TAG};
 use super::logger::{c_string, Logger};
 use super::types::*;
+use crate::model::build::Build;
 use crate::model::fmu_state::Snapshot;
+use crate::model::guid::guid_of;
+use crate::model::layout::interned;
 use crate::model::logging::{Level, LogCategory};
-use crate::model::{guid, Instance, ModelError};
+use crate::model::uri::file_uri_to_path;
+use crate::model::{Instance, ModelError};
 use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -54,7 +58,14 @@ pub unsafe fn instantiate(
             ),
             other => return Err(format!("fmuType {other} is not a valid fmi2Type")),
         }
-        let expected = guid();
+        // The build: resources/build.toml, or the default FMU.
+        let dir = resources
+            .as_deref()
+            .filter(|r| !r.is_empty())
+            .and_then(|r| file_uri_to_path(r).ok());
+        let layout = Build::from_resources(dir.as_deref())
+            .and_then(|b| interned(b).map_err(|e| e.to_string()))?;
+        let expected = guid_of(layout);
         match fmu_guid.as_deref() {
             Some(g) if g == expected => {}
             Some(g) => {
@@ -62,7 +73,7 @@ pub unsafe fn instantiate(
             }
             None => return Err("fmuGUID is NULL".into()),
         }
-        let mut inst = Instance::new(&name, resources.as_deref(), logging_on != 0);
+        let mut inst = Instance::with_layout(&name, resources.as_deref(), logging_on != 0, layout);
         inst.note(LogCategory::FmiCalls, Level::Ok, || {
             format!(
                 "fmi2Instantiate(instanceName={name:?}, fmuType={fmu_type}, fmuGUID={expected}, fmuResourceLocation={resources:?}, loggingOn={logging_on})"
@@ -326,23 +337,30 @@ pub unsafe fn free_fmu_state(
 }
 
 /// `fmi2SerializedFMUstateSize`.
-pub unsafe fn serialized_size(state: fmi2FMUstate, size: *mut usize) -> Result<(), ModelError> {
+pub unsafe fn serialized_size(
+    comp: &Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> Result<(), ModelError> {
+    let guid = guid_of(comp.instance.layout());
     // SAFETY: forwarded contract.
     unsafe {
-        let n = state_box(state)?.snapshot.serialize(&guid()).len();
+        let n = state_box(state)?.snapshot.serialize(&guid).len();
         write(size, n, "size")
     }
 }
 
 /// `fmi2SerializeFMUstate`: `size` must be at least `fmi2SerializedFMUstateSize`.
 pub unsafe fn serialize(
+    comp: &Component,
     state: fmi2FMUstate,
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> Result<(), ModelError> {
+    let guid = guid_of(comp.instance.layout());
     // SAFETY: forwarded contract: bytes holds size bytes.
     unsafe {
-        let data = state_box(state)?.snapshot.serialize(&guid());
+        let data = state_box(state)?.snapshot.serialize(&guid);
         if size < data.len() {
             return Err(arg(format!(
                 "size = {size} is smaller than the serialized state ({} bytes)",
@@ -365,7 +383,8 @@ pub unsafe fn deserialize(
     // SAFETY: forwarded contract: bytes holds size bytes.
     unsafe {
         let data = slice(bytes.cast::<u8>(), size, "serializedState")?;
-        let snap = Snapshot::deserialize(data, &guid())?;
+        let layout = comp.instance.layout();
+        let snap = Snapshot::deserialize_in(data, &guid_of(layout), layout)?;
         store_state(out, &mut comp.fmu_states, |_| Ok(Some(snap)))
     }
 }

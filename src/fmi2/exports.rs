@@ -162,12 +162,12 @@ exports! {
 
     /// `fmi2SerializedFMUstateSize`.
     fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-        unsafe { guard::call(c, Function::SerializedFmuStateSize, String::new, |_| calls::serialized_size(FMUstate, size)) }
+        unsafe { guard::call(c, Function::SerializedFmuStateSize, String::new, |comp| calls::serialized_size(comp, FMUstate, size)) }
     }
 
     /// `fmi2SerializeFMUstate`: `size` must be at least `fmi2SerializedFMUstateSize`.
     fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
-        unsafe { guard::call(c, Function::SerializeFmuState, || format!("size={size}"), |_| calls::serialize(FMUstate, serializedState, size)) }
+        unsafe { guard::call(c, Function::SerializeFmuState, || format!("size={size}"), |comp| calls::serialize(comp, FMUstate, serializedState, size)) }
     }
 
     /// `fmi2DeSerializeFMUstate`: bytes from another build (GUID) or altered are refused.

@@ -172,6 +172,47 @@ impl Build {
     }
 }
 
+/// The file in the FMU's resources folder that gives its build (absent: the default FMU).
+pub const BUILD_FILE: &str = "build.toml";
+
+impl Build {
+    /// The build of a `build.toml` text: integers `vehicles`, `sensors`, `axles`, `piers`
+    /// (the options of [`Build::from_args`], same defaults); other keys are refused.
+    pub fn from_toml(text: &str) -> Result<Build, String> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| format!("{BUILD_FILE}: {e}"))?;
+        let mut args = Vec::new();
+        for (key, value) in &table {
+            if !["vehicles", "sensors", "axles", "piers"].contains(&key.as_str()) {
+                return Err(format!(
+                    "{BUILD_FILE}: unknown key {key} (allowed: vehicles, sensors, axles, piers)"
+                ));
+            }
+            let n = value
+                .as_integer()
+                .filter(|n| *n >= 0)
+                .ok_or_else(|| format!("{BUILD_FILE}: {key} = {value} is not a count"))?;
+            args.push(format!("--{key}"));
+            args.push(n.to_string());
+        }
+        Build::from_args(&args)
+            .map(|(b, _)| b)
+            .map_err(|e| format!("{BUILD_FILE}: {e}"))
+    }
+
+    /// The build of the FMU whose resources folder is `resources`: its [`BUILD_FILE`], or the
+    /// default FMU when there is none (or no resources folder).
+    pub fn from_resources(resources: Option<&std::path::Path>) -> Result<Build, String> {
+        let Some(path) = resources.map(|r| r.join(BUILD_FILE)) else {
+            return Ok(Build::default_fmu());
+        };
+        match std::fs::read_to_string(&path) {
+            Ok(text) => Build::from_toml(&text),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Build::default_fmu()),
+            Err(e) => Err(format!("{}: {e}", path.display())),
+        }
+    }
+}
+
 impl Default for Build {
     fn default() -> Self {
         Build::default_fmu()
@@ -181,6 +222,35 @@ impl Default for Build {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn builds_from_toml_and_resources() {
+        assert_eq!(
+            Build::from_toml("vehicles = 3\nsensors = 6\npiers = 11\n"),
+            Ok(Build::with_slots(3, 6, 11))
+        );
+        assert_eq!(Build::from_toml(""), Ok(Build::default_fmu()));
+        for bad in [
+            "vehicles = -1",
+            "wheels = 2",
+            "vehicles = \"3\"",
+            "vehicles = 0",
+            "[x",
+        ] {
+            let msg = Build::from_toml(bad).unwrap_err();
+            assert!(msg.starts_with(BUILD_FILE), "{msg}");
+        }
+        let dir = std::env::temp_dir().join(format!("vb_build_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        assert_eq!(Build::from_resources(Some(&dir)), Ok(Build::default_fmu()));
+        assert_eq!(Build::from_resources(None), Ok(Build::default_fmu()));
+        std::fs::write(dir.join(BUILD_FILE), "vehicles = 2\n").unwrap();
+        assert_eq!(
+            Build::from_resources(Some(&dir)),
+            Ok(Build::with_slots(2, 4, 4))
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn builds_from_command_line_options() {
