@@ -1,6 +1,9 @@
 /* Leak check driver: N cycles of instantiate / setup / enter / exit / 10 doSteps /
  * get + serialize + deserialize + set FMU state / free, against the real shared library.
  * Usage: leak_check LIB GUID N [nSpans elementsPerSpan keep]  (the last three: memory per instance)
+ * Environment: LEAK_RESOURCES, the fmuResourceLocation URI (a folder with a build.toml: a slot
+ * build); LEAK_VRS="A0,X", the value references of its input a0 and an output (default 49,50:
+ * the default FMU's a0 and vehicle.x).
  * The FMI 2.0 types and function types come from tests/c/fmi2_abi.h, generated from the
  * crate's declarations (compile with -Itests/c). */
 #include <stdarg.h>
@@ -66,8 +69,10 @@ int main(int argc, char **argv) {
         return 0;
     }
     fmi2ValueReference vrs[2] = { 49, 50 }; /* a0, vehicle.x (value reference = row of src/model/variables.rs) */
+    const char *resources = getenv("LEAK_RESOURCES"), *pair = getenv("LEAK_VRS");
+    if (pair && sscanf(pair, "%u,%u", &vrs[0], &vrs[1]) != 2) { fprintf(stderr, "LEAK_VRS: A0,X\n"); return 2; }
     for (long i = 0; i < n; i++) {
-        fmi2Component c = p_fmi2Instantiate("leak", fmi2CoSimulation, guid, NULL, &cb, fmi2False, fmi2False);
+        fmi2Component c = p_fmi2Instantiate("leak", fmi2CoSimulation, guid, resources, &cb, fmi2False, fmi2False);
         if (!c) { fprintf(stderr, "instantiate failed\n"); return 2; }
         CHECK(p_fmi2SetupExperiment(c, 0, 0, 0, 0, 0));
         CHECK(p_fmi2EnterInitializationMode(c));

@@ -11,7 +11,7 @@ use vehicle_bridge::fmi2::exports::*;
 use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::build::{Build, BUILD_FILE};
 use vehicle_bridge::model::guid::guid_of;
-use vehicle_bridge::model::layout::{default_layout, default_to_slot_outputs, interned, Layout};
+use vehicle_bridge::model::layout::{default_layout, default_to_slot_outputs, shared, Layout};
 
 fn set(f: &Fmu, vr: u32, x: f64) {
     // SAFETY: one-element arrays.
@@ -32,7 +32,7 @@ fn vr(layout: &Layout, name: &str) -> u32 {
 fn slot_fmu(dir: &std::path::Path, build: &str) -> Result<Fmu, Vec<fmi_support::Record>> {
     std::fs::create_dir_all(dir).unwrap();
     std::fs::write(dir.join(BUILD_FILE), build).unwrap();
-    let layout = interned(Build::from_toml(build).unwrap()).unwrap();
+    let layout = &shared(Build::from_toml(build).unwrap()).unwrap();
     let guid = CString::new(guid_of(layout)).unwrap();
     let uri = format!("file://{}", dir.display()).replace(' ', "%20");
     Fmu::try_new("slots", &guid, Some(&uri), false)
@@ -41,7 +41,7 @@ fn slot_fmu(dir: &std::path::Path, build: &str) -> Result<Fmu, Vec<fmi_support::
 #[test]
 fn slot_build_from_resources_runs_the_default_fmu() {
     let dir = std::env::temp_dir().join(format!("vb_slot_build_{}", std::process::id()));
-    let layout = interned(Build::with_slots(3, 4, 4)).unwrap();
+    let layout = &shared(Build::with_slots(3, 4, 4)).unwrap();
     let s = slot_fmu(&dir, "vehicles = 3\n").unwrap_or_else(|r| panic!("{r:?}"));
     let d = Fmu::new("default");
     let dl = default_layout();

@@ -31,9 +31,9 @@ def run_closed_loop(model: Model, controller, start_values: dict, dt: float, t_m
         while t < t_max - 1e-12:
             a0, slope = controller.update(t, y[ix], y[iv], h_prev, dt)
             cmds.append((a0, slope))
-            sl.step(dt, a0, slope)
             k += 1
-            t = sl.t = k * dt
+            sl.step_to(k * dt, a0, slope)
+            t = sl.t
             h_prev = dt
             y = sl.outputs()
             rows.append(y)
@@ -112,9 +112,9 @@ def check_track(v_ref, v0, a_max, j_max, kp, dt, t_end) -> list[str]:
 
 
 def track_speed(model, v_ref=speed_profile, v0=30.0, kp=2.0, a_max=4.0, j_max=10.0, dt=0.01,
-                t_end=14.0):
+                t_end=14.0, extra: dict | None = None):
     ctl = TrackSpeed(v_ref, kp=kp, a_max=a_max, j_max=j_max)
-    res = run_closed_loop(model, ctl, {"vehicle.v0": v0}, dt, t_max=t_end)
+    res = run_closed_loop(model, ctl, {"vehicle.v0": v0, **(extra or {})}, dt, t_max=t_end)
     res["v_ref"] = v_ref(res["time"])
     return ctl, res
 

@@ -14,10 +14,25 @@ class UserError(Exception):
     """A bad input, with a message naming where it is, the value, and what is allowed."""
 
 
-def did_you_mean(word: str, allowed) -> str:
+class InputWarning(UserWarning):
+    """An input that runs but probably not as meant (a value outside the plausible range of its
+    quantity, a setting that has no effect): the command line prints it in one line."""
+
+
+def closest(word: str, allowed, cutoff: float = 0.6) -> str | None:
+    """The closest of `allowed` to `word`: the same name in other case first, else the nearest
+    by difflib (case-insensitive), else None."""
+    by_lower = {a.lower(): a for a in allowed}
+    if word.lower() in by_lower:
+        return by_lower[word.lower()]
+    close = difflib.get_close_matches(word.lower(), list(by_lower), n=1, cutoff=cutoff)
+    return by_lower[close[0]] if close else None
+
+
+def did_you_mean(word: str, allowed, cutoff: float = 0.6) -> str:
     """' (did you mean 'x'?)' for the closest of `allowed`, or ''."""
-    close = difflib.get_close_matches(word, list(allowed), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    c = closest(word, list(allowed), cutoff)
+    return f" (did you mean {c!r}?)" if c is not None else ""
 
 
 def check_keys(where: str, given, allowed, what: str = "key") -> None:
@@ -45,7 +60,7 @@ def number(where: str, value, *, minimum=None, maximum=None, exclusive_min=False
 
 
 def integer(where: str, value) -> int:
-    """`value` as an int; a float (3.7, and 3.0 too: the type is part of the contract) is an
+    """`value` as an int; a float (3.7, and 3.0 too: the type is part of the variable) is an
     error rather than silently truncated."""
     if isinstance(value, bool) or not isinstance(value, int):
         hint = f" (e.g. {math.floor(value)})" if isinstance(value, float) and math.isfinite(value) else ""

@@ -1,7 +1,8 @@
 """Parameter sweeps of braking on the bridge (speed x deceleration x braking start position x
 road seed) and their dynamic amplification factors (DAF), serially or on dask.distributed.
 
-Each point: the default bridge, vehicle.v0, a0 = 0 until the front axle reaches x_brake, then
+Each point: the base start values (a scenario's [parameters], defaults otherwise) and the
+point's own "params" (vbi sweep --vary), vehicle.v0, a0 = 0 until the front axle reaches x_brake, then
 -decel until v = 0, then 0; until the rear axle has left the deck + 0.5 s (or 1 s after the
 stop). The *braking phase* is from the braking start (front axle at x_brake) to the stop or to
 the rear axle leaving the deck, whichever comes first.
@@ -26,11 +27,15 @@ in the CSV too.
 """
 from __future__ import annotations
 
+import atexit
 import hashlib
+import importlib.util
 import itertools
 import os
 import shutil
 import tempfile
+import textwrap
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -38,38 +43,46 @@ import numpy as np
 from . import scenario as scn_mod
 from .errors import UserError
 from .fmu import Model, Slave
+from .signals import FILTER, centred_average
 
 _MODELS: dict = {}
+_MODELS_LOCK = threading.Lock()
 MIDSPANS = (1, 2, 3)     # sensors at the midspans of the three spans (defaults: 20, 60, 100 m)
 PIERS = (1, 2, 3, 4)
 CHANNELS = ("w", "u", "V")
-SHEAR_FILTER = 0.02      # s: centred moving-average window of the pier base shear
+SHEAR_FILTER = FILTER    # s: centred moving-average window of the pier base shear
 OUTPUT_INTERVAL = 1e-3   # s: every Newmark step (solver.dt) so the shear filter sees no aliasing
 TITLES = {"w": "deck midspan deflection", "u": "deck longitudinal displacement (sensor[2].u)",
           "V": f"pier base shear ({SHEAR_FILTER * 1e3:g} ms moving average)"}
 
 
 def model_from_bytes(fmu_bytes: bytes) -> Model:
-    """One extracted Model per process and FMU content (cached)."""
+    """One extracted Model per process and FMU content (cached until close_models()). The
+    FMU's bytes go to a private temporary folder only for the extraction."""
     key = hashlib.sha256(fmu_bytes).hexdigest()[:16]
-    if key not in _MODELS:
-        path = os.path.join(tempfile.gettempdir(), f"vbi_sweep_{key}.fmu")
-        if not os.path.isfile(path):
-            tmp = path + f".{os.getpid()}"
-            with open(tmp, "wb") as f:
-                f.write(fmu_bytes)
-            os.replace(tmp, path)
-        _MODELS[key] = Model(path)
-    return _MODELS[key]
+    with _MODELS_LOCK:  # a dask worker's threads ask at once: one extraction, none leaked
+        if key not in _MODELS:
+            folder = tempfile.mkdtemp(prefix="vbi_sweep_")
+            try:
+                path = os.path.join(folder, "VehicleBridge.fmu")
+                with open(path, "wb") as f:
+                    f.write(fmu_bytes)
+                _MODELS[key] = Model(path)
+            finally:
+                shutil.rmtree(folder, ignore_errors=True)
+            if len(_MODELS) == 1:
+                atexit.register(close_models)
+        return _MODELS[key]
 
 
-def centred_average(t, y, window):
-    """Mean of y over [t - window/2, t + window/2] (trapezoidal, shortened at the ends)."""
-    c = np.concatenate(([0.0], np.cumsum(0.5 * (y[1:] + y[:-1]) * np.diff(t))))
-    lo_t, hi_t = np.maximum(t - window / 2, t[0]), np.minimum(t + window / 2, t[-1])
-    span = hi_t - lo_t
-    avg = (np.interp(hi_t, t, c) - np.interp(lo_t, t, c)) / np.where(span > 0, span, 1.0)
-    return np.where(span > 0, avg, y)
+def close_models() -> int:
+    """Removes this process's extracted FMUs (on every exit path of a sweep; on dask workers
+    through client.run). Returns how many there were."""
+    with _MODELS_LOCK:
+        n = len(_MODELS)
+        while _MODELS:
+            _MODELS.popitem()[1].close()
+    return n
 
 
 def _geometry(model: Model, base: dict):
@@ -95,6 +108,7 @@ def run_point(fmu_bytes: bytes, point: dict, base: dict) -> dict:
     """One braking run. Returns the point plus, over its braking phase: the dynamic peaks
     (absolute values) per channel, and the front-axle positions at its start and end."""
     model = model_from_bytes(fmu_bytes)
+    base = {**base, **point.get("params", {})}  # the point's own values of --vary
     deck, wb = _geometry(model, base)
     check_point(point, deck)
     v0, d, xb = float(point["v0"]), float(point["decel"]), float(point["x_brake"])
@@ -102,13 +116,13 @@ def run_point(fmu_bytes: bytes, point: dict, base: dict) -> dict:
     params.update({"vehicle.v0": v0, "road.Gd": float(point["Gd"]),
                    "road.seed": int(point["seed"])})
     t_stop = xb / v0 + v0 / d
+    cruise = [scn_mod.Segment(0.0, until_position=xb)] if xb > 0 else []  # x0 = 0
     scn = scn_mod.Scenario(
         name="sweep", parameters=params,
-        schedule=scn_mod.SegmentSchedule([scn_mod.Segment(0.0, until_position=xb),
-                                          scn_mod.Segment(-d, until_speed=0.0),
-                                          scn_mod.Segment(0.0)]),
+        schedule=scn_mod.SegmentSchedule(cruise + [scn_mod.Segment(-d, until_speed=0.0),
+                                                   scn_mod.Segment(0.0)]),
         interval=point.get("interval", OUTPUT_INTERVAL), rear_off_deck=True, tail=0.5,
-        max_time=t_stop + 1.0, fmu=Path(model.fmu), source="sweep point")
+        max_time=t_stop + 1.0, source="sweep point")
     res = scn_mod.run(scn, model, progress=False)
     t, x, a0 = res["time"], res["vehicle.x"], res["a0"]
     # rows are the outputs after a step with that row's a0; the phase starts at the row where
@@ -124,6 +138,8 @@ def run_point(fmu_bytes: bytes, point: dict, base: dict) -> dict:
     for k in MIDSPANS:
         out[f"w{k}"] = float(np.max(np.abs(res[f"sensor[{k}].w"][phase])))
     out["u"] = float(np.max(np.abs(res["sensor[2].u"][phase])))
+    # the longitudinal sway the crossing set going before the braking started
+    out["u_before"] = float(np.max(np.abs(res["sensor[2].u"][:idx[0] + 1])))
     for k in PIERS:
         v = centred_average(t, res[f"pier[{k}].V"], SHEAR_FILTER)
         out[f"V{k}"] = float(np.max(np.abs(v[phase])))
@@ -153,8 +169,7 @@ def static_reference(fmu_bytes: bytes, base: dict, accel: float = 0.01,
     with Slave(model, "crawl") as sl:
         sl.initialize(sv)
         for k in range(1, int(t_end / h) + 1):
-            sl.step(h, 0.0)
-            sl.t = k * h
+            sl.step_to(k * h, 0.0)
             rows.append(sl.outputs())
     crawl = np.array(rows)
     sv = dict(base)
@@ -165,8 +180,7 @@ def static_reference(fmu_bytes: bytes, base: dict, accel: float = 0.01,
         sl.initialize(sv)
         h = 0.01
         for k in range(1, 1201):
-            sl.step(h, accel)
-            sl.t = k * h
+            sl.step_to(k * h, accel)
             if k > 1000:
                 rows.append(sl.outputs())
     settled = np.mean(np.array(rows), axis=0)
@@ -201,17 +215,41 @@ def static_values(ref: dict, decel: float, x_from: float = -np.inf,
     return out
 
 
-def grid(v0s, decels, xbs, seeds, gd):
+def grid(v0s, decels, xbs, seeds, gd, varied: dict | None = None):
+    """The points: v0 x decel x x_brake x seed, times every combination of the values of
+    `varied` (FMU parameter -> values), which each point carries as its "params"."""
+    names = list(varied or {})
+    combos = [dict(zip(names, c)) for c in itertools.product(*(varied or {}).values())]
     return [{"v0": float(v), "decel": float(d), "x_brake": float(x), "seed": int(s),
-             "Gd": float(gd)} for v, d, x, s in itertools.product(v0s, decels, xbs, seeds)]
+             "Gd": float(gd), "params": p}
+            for p, v, d, x, s in itertools.product(combos, v0s, decels, xbs, seeds)]
+
+
+def params_key(params: dict) -> tuple:
+    return tuple(sorted(params.items()))
+
+
+def static_references(fmu_bytes: bytes, base: dict, points) -> dict:
+    """The static references of every distinct "params" of the points (params_key -> ref)."""
+    refs = {}
+    for p in points:
+        key = params_key(p.get("params", {}))
+        if key not in refs:
+            refs[key] = static_reference(fmu_bytes, {**base, **p.get("params", {})})
+    return refs
 
 
 def daf_rows(results, ref):
-    """Each result with its static values and DAFs (see the module doc)."""
+    """Each result with its static values and DAFs (see the module doc). `ref`: a static
+    reference, or params_key -> reference (static_references) for points with "params"; the
+    params become columns of their own."""
     rows = []
     for r in results:
-        st = static_values(ref, r["decel"], r["x_phase_start"], r["x_phase_end"])
-        row = dict(r)
+        params = r.get("params", {})
+        own = ref if "names" in ref else ref[params_key(params)]
+        st = static_values(own, r["decel"], r["x_phase_start"], r["x_phase_end"])
+        row = {k: v for k, v in r.items() if k != "params"}
+        row.update(params)
         for k, v in st.items():
             row[f"static_{k}"] = v
         for k in MIDSPANS:
@@ -237,35 +275,43 @@ def run_dask(fmu_bytes, points, base, client, progress=True):
     from dask.distributed import as_completed
     from tqdm import tqdm
 
-    # ship the vbi package to the workers (a remote worker has only the requirements)
-    tmp = Path(tempfile.mkdtemp(prefix="vbi_pkg_"))
-    try:
-        archive = shutil.make_archive(str(tmp / "vbi"), "zip",
-                                      root_dir=Path(__file__).resolve().parent.parent,
-                                      base_dir="vbi")
-        client.upload_file(archive)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+    # ship the vbi package to workers that lack it (a remote worker has only the
+    # requirements); not otherwise: the upload also reaches the scheduler, which for a
+    # LocalCluster runs in this process and would import vbi anew from the archive
+    has_vbi = client.run(lambda: importlib.util.find_spec("vbi") is not None)
+    if not all(has_vbi.values()):
+        tmp = Path(tempfile.mkdtemp(prefix="vbi_pkg_"))
+        try:
+            archive = shutil.make_archive(str(tmp / "vbi"), "zip",
+                                          root_dir=Path(__file__).resolve().parent.parent,
+                                          base_dir="vbi")
+            client.upload_file(archive)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
     fmu_future = client.scatter(fmu_bytes, broadcast=True)
     futures = [client.submit(run_point, fmu_future, p, base, pure=False) for p in points]
     index = {f.key: i for i, f in enumerate(futures)}
     results = [None] * len(points)
-    for fut in tqdm(as_completed(futures), total=len(futures), desc="sweep (dask)",
-                    disable=not progress):
-        results[index[fut.key]] = fut.result()
+    try:
+        for fut in tqdm(as_completed(futures), total=len(futures), desc="sweep (dask)",
+                        disable=not progress):
+            results[index[fut.key]] = fut.result()
+    finally:
+        client.run(close_models)  # each worker's extracted FMU
     return results
 
 
 UNITS = {"v0": "m/s", "decel": "m/s2", "x_brake": "m", "seed": "", "Gd": "m3",
          "t_brake": "s", "t_phase_end": "s", "x_phase_start": "m", "x_phase_end": "m",
-         "x_end": "m", "t_end": "s", "span_w": "", "pier_V": "", "u": "m", "static_u": "m"}
+         "x_end": "m", "t_end": "s", "span_w": "", "pier_V": "", "u": "m", "static_u": "m",
+         "u_before": "m"}
 for _k in MIDSPANS:
     UNITS.update({f"w{_k}": "m", f"static_w{_k}": "m"})
 for _k in PIERS:
     UNITS.update({f"V{_k}": "N", f"static_V{_k}": "N"})
 
 
-def heatmaps(rows, out: Path):
+def heatmaps(rows, out: Path, varied=()):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -276,7 +322,8 @@ def heatmaps(rows, out: Path):
     xbs = sorted({r["x_brake"] for r in rows})
     paths = []
     for ch in CHANNELS:
-        fig, axes = plt.subplots(1, len(xbs), figsize=(4.4 * len(xbs), 4.2), squeeze=False)
+        fig, axes = plt.subplots(1, len(xbs), figsize=(max(4.4 * len(xbs), 7.0), 4.6),
+                                 squeeze=False, layout="constrained")
         vals = np.array([r[f"DAF_{ch}"] for r in rows])
         vmin, vmax = float(np.nanmin(vals)), float(np.nanmax(vals))
         for j, xb in enumerate(xbs):
@@ -298,7 +345,11 @@ def heatmaps(rows, out: Path):
             ax.set_title(f"braking from x = {xb:g} m", fontsize=11)
         cb = fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.9)
         cb.set_label(f"DAF_{ch} = dynamic / static peak during braking (–)", fontsize=10)
-        fig.suptitle(f"DAF of the {TITLES[ch]}, braking phase only (max over road seeds)",
+        over = [f"{'road seeds' if n == 'seed' else n} {', '.join(f'{v:g}' for v in vals)}"
+                for n in ("seed", *varied) if len(vals := sorted({r[n] for r in rows})) > 1]
+        over = f", max over {'; '.join(over)}" if over else ""
+        title = f"DAF of the {TITLES[ch]}, braking phase only{over}"  # wrapped to the width
+        fig.suptitle("\n".join(textwrap.wrap(title, width=int(14 * max(4.4 * len(xbs), 7.0)))),
                      fontsize=12)
         p = out / f"daf_{ch}.png"
         fig.savefig(p, dpi=90, bbox_inches="tight")

@@ -10,13 +10,13 @@ use std::io::Write;
 use std::process::ExitCode;
 use vehicle_bridge::fmi2::model_description::model_description_xml_for;
 use vehicle_bridge::model::build::Build;
-use vehicle_bridge::model::layout::interned;
+use vehicle_bridge::model::layout::shared;
 
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (build, rest) = Build::from_args(&args)?;
-    let layout = interned(build).map_err(|e| e.to_string())?;
-    let xml = model_description_xml_for(layout);
+    let layout = shared(build).map_err(|e| e.to_string())?;
+    let xml = model_description_xml_for(&layout);
     match rest.as_slice() {
         [path] => std::fs::write(path, &xml).map_err(|e| format!("{path}: {e}")),
         [] => std::io::stdout()

@@ -16,7 +16,7 @@ use super::types::*;
 use crate::model::build::Build;
 use crate::model::fmu_state::Snapshot;
 use crate::model::guid::guid_of;
-use crate::model::layout::interned;
+use crate::model::layout::shared;
 use crate::model::logging::{Level, LogCategory};
 use crate::model::uri::file_uri_to_path;
 use crate::model::{Instance, ModelError};
@@ -64,8 +64,8 @@ pub unsafe fn instantiate(
             .filter(|r| !r.is_empty())
             .and_then(|r| file_uri_to_path(r).ok());
         let layout = Build::from_resources(dir.as_deref())
-            .and_then(|b| interned(b).map_err(|e| e.to_string()))?;
-        let expected = guid_of(layout);
+            .and_then(|b| shared(b).map_err(|e| e.to_string()))?;
+        let expected = guid_of(&layout);
         match fmu_guid.as_deref() {
             Some(g) if g == expected => {}
             Some(g) => {

@@ -101,7 +101,7 @@ pub fn start_text(start: Start) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::super::build::Build;
-    use super::super::layout::{default_layout, interned};
+    use super::super::layout::{default_layout, shared};
     use super::super::variables::Vr;
     use super::*;
 
@@ -113,7 +113,7 @@ mod tests {
             .map(|(_, r)| r.name.as_str())
             .collect();
         assert_eq!(through, ["vehicle.a"]);
-        let slots = interned(Build::with_slots(2, 1, 1)).unwrap();
+        let slots = &shared(Build::with_slots(2, 1, 1)).unwrap();
         let a0 = |k| slots.by_name(&format!("vehicle[{k}].a0")).unwrap().0 as usize;
         let through: Vec<_> = outputs(slots)
             .map(|(_, r)| (r.name.as_str(), direct_dependencies(slots, r)))

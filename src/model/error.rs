@@ -20,7 +20,7 @@ pub enum ModelError {
     /// A value reference of a variable of another type.
     WrongType {
         /// Variable name.
-        name: &'static str,
+        name: String,
         /// The type the caller asked for.
         requested: VarType,
         /// The variable's type.
@@ -30,21 +30,21 @@ pub enum ModelError {
     /// `fmi2ExitInitializationMode`).
     NotSettable {
         /// Variable name.
-        name: &'static str,
+        name: String,
         /// Why not.
         reason: &'static str,
     },
     /// A Real value that is NaN or infinite.
     NotFinite {
         /// Variable name.
-        name: &'static str,
+        name: String,
         /// The value.
         value: f64,
     },
     /// A parameter outside its allowed range (checked at `fmi2ExitInitializationMode`).
     Parameter {
         /// Variable name.
-        name: &'static str,
+        name: String,
         /// The value, formatted.
         value: String,
         /// The allowed range, in words.

@@ -310,8 +310,8 @@ mod tests {
     #[test]
     fn slot_build_states_round_trip_against_their_layout() {
         use super::super::build::Build;
-        use super::super::layout::interned;
-        let layout = interned(Build::with_slots(2, 3, 2)).unwrap();
+        use super::super::layout::shared;
+        let layout = &shared(Build::with_slots(2, 3, 2)).unwrap();
         let s = Snapshot {
             values: Values::for_layout(layout),
             ..snap()

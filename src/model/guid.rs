@@ -87,9 +87,9 @@ mod tests {
     #[test]
     fn builds_have_their_own_guids() {
         use super::super::build::Build;
-        use super::super::layout::interned;
-        let one = guid_of(interned(Build::with_slots(1, 4, 4)).unwrap());
-        let two = guid_of(interned(Build::with_slots(2, 4, 4)).unwrap());
+        use super::super::layout::shared;
+        let one = guid_of(&shared(Build::with_slots(1, 4, 4)).unwrap());
+        let two = guid_of(&shared(Build::with_slots(2, 4, 4)).unwrap());
         assert!(one != two && one != guid() && two != guid());
     }
 

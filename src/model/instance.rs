@@ -17,7 +17,6 @@
 //!   derivative applies to the next step only.
 use super::error::ModelError;
 use super::fmu_state::Snapshot;
-use super::layout::default_layout;
 use super::layout::{Binding, Layout, Row};
 use super::lifecycle::Phase;
 use super::logging::{Level, LogCategory, LogSettings, Message};
@@ -27,6 +26,7 @@ use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
 use super::variables::{Causality, VarType};
 use std::path::PathBuf;
+use std::sync::Arc;
 use vbi_physics::{AccelerationInput, Simulation};
 
 /// Relative tolerance on the communication point of a step.
@@ -43,13 +43,18 @@ pub struct Instance {
     sim: Option<Simulation>,
     sim_values: Option<Values>,
     /// The variable table of this FMU's build.
-    layout: &'static Layout,
+    layout: Arc<Layout>,
     /// Per slot, its vehicle's index in the simulation (`None`: empty), with the simulation.
     vehicle_of: Vec<Option<usize>>,
     /// Per vehicle of the simulation, its a0 input of the next step (filled in each step).
     inputs: Vec<AccelerationInput>,
     /// The output rows resolved against `sim` (built with it).
     plan: Option<OutputPlan>,
+    /// The parameters the last build failed for, with its error: reading outputs again with
+    /// the same parameters (a master polling them) returns the error at once instead of
+    /// repeating a build that may take seconds (an eigen solve, a road synthesis). Refusals
+    /// that came from reading a file are not kept.
+    refused: Option<(Values, ModelError)>,
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
@@ -65,7 +70,12 @@ impl Instance {
     /// FMU's resources folder; an unusable one is reported as a warning: it matters only for
     /// a relative `road.profileFile`.
     pub fn new(name: &str, resource_location: Option<&str>, logging_on: bool) -> Instance {
-        Instance::with_layout(name, resource_location, logging_on, default_layout())
+        Instance::with_layout(
+            name,
+            resource_location,
+            logging_on,
+            Arc::new(Layout::default_fmu()),
+        )
     }
 
     /// A new instance of the FMU of `layout` (see [`Instance::new`]).
@@ -73,19 +83,20 @@ impl Instance {
         name: &str,
         resource_location: Option<&str>,
         logging_on: bool,
-        layout: &'static Layout,
+        layout: Arc<Layout>,
     ) -> Instance {
         let mut inst = Instance {
+            values: Values::for_layout(&layout),
             layout,
             vehicle_of: Vec::new(),
             inputs: Vec::new(),
             name: name.to_string(),
             resources: None,
             phase: Phase::Instantiated,
-            values: Values::for_layout(layout),
             sim: None,
             sim_values: None,
             plan: None,
+            refused: None,
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
@@ -108,8 +119,8 @@ impl Instance {
     }
 
     /// The variable table of this instance's build.
-    pub fn layout(&self) -> &'static Layout {
-        self.layout
+    pub fn layout(&self) -> &Layout {
+        &self.layout
     }
 
     /// The instance name given at instantiation.
@@ -217,7 +228,7 @@ impl Instance {
 
     /// Back to phase `Instantiated` with the start values (logging settings kept).
     pub fn reset(&mut self) -> Result<(), ModelError> {
-        self.values = Values::for_layout(self.layout);
+        self.values = Values::for_layout(&self.layout);
         self.uninstall();
         self.time = 0.0;
         self.start_time = 0.0;
@@ -234,7 +245,7 @@ impl Instance {
     /// Takes `sim`, built from `values` with its slots' vehicles `vehicle_of`, with its
     /// output plan and its inputs.
     fn install(&mut self, sim: Simulation, values: Values, vehicle_of: Vec<Option<usize>>) {
-        let plan = OutputPlan::with_slots(self.layout, &sim, &values, &vehicle_of);
+        let plan = OutputPlan::with_slots(&self.layout, &sim, &values, &vehicle_of);
         self.inputs = vec![AccelerationInput::held(0.0); sim.config().vehicles.len()];
         self.plan = Some(plan);
         self.vehicle_of = vehicle_of;
@@ -252,15 +263,30 @@ impl Instance {
     }
 
     fn ensure_simulation(&mut self) -> Result<(), ModelError> {
-        let layout = self.layout;
+        let layout = &self.layout;
         let fresh =
             matches!(&self.sim_values, Some(v) if v.same_parameters_in(layout, &self.values));
         if self.sim.is_some() && fresh {
             return Ok(());
         }
-        let (config, vehicle_of) =
-            build_config_for(self.layout, &self.values, self.resources.as_deref())?;
-        let sim = Simulation::new(config)?;
+        if let Some((values, error)) = &self.refused {
+            if values.same_parameters(&self.values) {
+                return Err(error.clone());
+            }
+        }
+        let built = build_config_for(&self.layout, &self.values, self.resources.as_deref())
+            .and_then(|(config, vehicle_of)| Ok((Simulation::new(config)?, vehicle_of)));
+        let (sim, vehicle_of) = match built {
+            Ok(built) => built,
+            Err(error) => {
+                // A file may be fixed between two reads: a refusal that came from reading
+                // one is not remembered.
+                if !matches!(error, ModelError::Resource { .. }) {
+                    self.refused = Some((self.values.clone(), error.clone()));
+                }
+                return Err(error);
+            }
+        };
         let counters = sim.counters();
         self.install(sim, self.values.clone(), vehicle_of);
         self.note(LogCategory::Events, Level::Ok, || {
@@ -276,15 +302,15 @@ impl Instance {
     }
 
     /// The row of value reference `vr`, checked to be of type `ty`.
-    fn lookup(&self, vr: u32, ty: VarType) -> Result<(usize, &'static Row), ModelError> {
-        let layout = self.layout;
+    fn lookup(&self, vr: u32, ty: VarType) -> Result<(usize, &Row), ModelError> {
+        let layout = &self.layout;
         let row = layout
             .rows
             .get(vr as usize)
             .ok_or(ModelError::UnknownValueReference { vr, ty })?;
         if row.ty != ty {
             return Err(ModelError::WrongType {
-                name: &row.name,
+                name: row.name.clone(),
                 requested: ty,
                 actual: row.ty,
             });
@@ -329,16 +355,16 @@ impl Instance {
             .map(|(v, _)| self.values.string_at(v))
     }
 
-    fn settable(&self, row: &'static Row) -> Result<(), ModelError> {
+    fn settable(&self, row: &Row) -> Result<(), ModelError> {
         let name = row.name.as_str();
         match row.causality {
             Causality::Output => Err(ModelError::NotSettable {
-                name,
+                name: name.to_string(),
                 reason: "it is an output",
             }),
             Causality::Parameter if !self.phase.parameters_settable() => {
                 Err(ModelError::NotSettable {
-                    name,
+                    name: name.to_string(),
                     reason: "fixed parameters can only be set before initialization ends",
                 })
             }
@@ -352,7 +378,7 @@ impl Instance {
         if let Value::Real(x) = value {
             if !x.is_finite() {
                 return Err(ModelError::NotFinite {
-                    name: &row.name,
+                    name: row.name.clone(),
                     value: x,
                 });
             }
@@ -404,7 +430,7 @@ impl Instance {
         }
         if !value.is_finite() {
             return Err(ModelError::NotFinite {
-                name: "der(a0)",
+                name: "der(a0)".into(),
                 value,
             });
         }
@@ -419,6 +445,7 @@ impl Instance {
     pub fn output_derivative(&mut self, vr: u32, order: i32) -> Result<f64, ModelError> {
         let arg = |reason: String| ModelError::Argument { reason };
         let (v, row) = self.lookup(vr, VarType::Real)?;
+        let name = row.name.clone();
         if self.sim.is_none() {
             self.ensure_simulation()?;
         }
@@ -427,16 +454,14 @@ impl Instance {
         };
         let kin = plan.kin(v, sim).ok_or_else(|| {
             arg(format!(
-                "{} has no output derivatives (only displacement outputs do)",
-                row.name
+                "{name} has no output derivatives (only displacement outputs do)"
             ))
         })?;
         match order {
             1 => Ok(kin.v),
             2 => Ok(kin.a),
             _ => Err(arg(format!(
-                "order {order} of {}: only orders 1 and 2 are provided",
-                row.name
+                "order {order} of {name}: only orders 1 and 2 are provided"
             ))),
         }
     }
@@ -537,7 +562,7 @@ impl Instance {
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), ModelError> {
         match &snap.physics {
             Some(state) => {
-                let layout = self.layout;
+                let layout = &self.layout;
                 let reuse = matches!(&self.sim_values, Some(v) if v.same_parameters_in(layout, &snap.values));
                 match self.sim.as_mut() {
                     // Simulation::restore checks everything before it changes anything.
@@ -545,8 +570,11 @@ impl Instance {
                     _ => {
                         // Built and restored aside: a snapshot that fails to restore leaves
                         // the instance's simulation and its parameters as they were.
-                        let (config, vehicle_of) =
-                            build_config_for(self.layout, &snap.values, self.resources.as_deref())?;
+                        let (config, vehicle_of) = build_config_for(
+                            &self.layout,
+                            &snap.values,
+                            self.resources.as_deref(),
+                        )?;
                         let mut sim = Simulation::new(config)?;
                         sim.restore(state)?;
                         self.install(sim, snap.values.clone(), vehicle_of);
@@ -582,6 +610,21 @@ mod tests {
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         i
+    }
+
+    #[test]
+    fn a_refused_build_is_not_repeated_for_the_same_parameters() {
+        let mut i = Instance::new("t", None, false);
+        i.values.set(Vr::BridgeNSpans, Value::Integer(0));
+        let first = i.ensure_simulation().unwrap_err();
+        assert!(first.to_string().contains("bridge.nSpans"), "{first}");
+        // A second read with the same parameters returns the remembered refusal.
+        let marker = ModelError::NoSimulation;
+        i.refused.as_mut().unwrap().1 = marker.clone();
+        assert_eq!(i.ensure_simulation().unwrap_err(), marker);
+        // Other parameters are built.
+        i.values.set(Vr::BridgeNSpans, Value::Integer(3));
+        assert!(i.ensure_simulation().is_ok());
     }
 
     #[test]

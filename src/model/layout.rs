@@ -10,7 +10,7 @@
 //! `vehicle[k].*` rows.
 use super::build::{Build, BuildError};
 use super::variables::{Causality, Initial, Start, VarType, Variability};
-use std::sync::LazyLock;
+use std::sync::{Arc, LazyLock};
 use vbi_physics::error::{RoadField, SectionField};
 use vbi_physics::vehicle::{
     KindParams, RailCarParams, SprungMassParams, ThreeAxleParams, TractorSemitrailerParams,
@@ -827,20 +827,11 @@ impl Layout {
     }
 }
 
-/// The layout of `build`, generated once per distinct build for the life of the process (the
-/// rows' names are then `'static`, as the errors that name them need).
-pub fn interned(build: Build) -> Result<&'static Layout, BuildError> {
-    static BUILDS: std::sync::Mutex<Vec<&'static Layout>> = std::sync::Mutex::new(Vec::new());
-    if build == Build::default_fmu() {
-        return Ok(default_layout());
-    }
-    let mut builds = BUILDS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(layout) = builds.iter().find(|l| l.build == build) {
-        return Ok(layout);
-    }
-    let layout: &'static Layout = Box::leak(Box::new(Layout::new(build)?));
-    builds.push(layout);
-    Ok(layout)
+/// The layout of `build` for one instance. Each instance owns its layout (a few hundred rows,
+/// generated in microseconds at instantiation): the library keeps no table on the heap for the
+/// life of the process, so that unloading it leaves nothing allocated.
+pub fn shared(build: Build) -> Result<Arc<Layout>, BuildError> {
+    Layout::new(build).map(Arc::new)
 }
 
 /// The value references of each default FMU output and of its counterpart in `slots` (a slot
@@ -877,7 +868,9 @@ pub fn outputs_of(layout: &Layout) -> impl Iterator<Item = (usize, &Row)> {
         .filter(|(_, r)| r.causality == Causality::Output)
 }
 
-/// The default FMU's layout, generated once.
+/// The default FMU's layout, generated once and kept for the life of the process: for tools,
+/// tests and the static [`super::variables::VARIABLES`]; an FMU instance owns its own
+/// ([`shared`]).
 pub fn default_layout() -> &'static Layout {
     static DEFAULT: LazyLock<Layout> = LazyLock::new(Layout::default_fmu);
     &DEFAULT
@@ -1382,7 +1375,7 @@ mod tests {
 
     #[test]
     fn default_outputs_have_their_slot_counterparts() {
-        let slots = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let slots = &shared(Build::with_slots(3, 4, 4)).unwrap();
         let pairs = default_to_slot_outputs(slots);
         let name = |l: &Layout, i: usize| l.rows[i].name.clone();
         let named: Vec<(String, String)> = pairs

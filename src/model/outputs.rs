@@ -218,12 +218,12 @@ mod tests {
     #[test]
     fn slot_build_outputs_are_the_default_outputs() {
         use super::super::build::Build;
-        use super::super::layout::{default_layout, default_to_slot_outputs, interned};
+        use super::super::layout::{default_layout, default_to_slot_outputs, shared};
         use super::super::params::{build_config, build_config_for};
         use super::super::values::Value;
         use super::super::variables::Vr;
         use vbi_physics::AccelerationInput;
-        let slot = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let slot = &shared(Build::with_slots(3, 4, 4)).unwrap();
         let at = |name: &str| slot.by_name(name).unwrap().0 as usize;
         let mut sv = Values::for_layout(slot);
         sv.set_at(at("vehicle[1].v0"), Value::Real(40.0));

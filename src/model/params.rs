@@ -23,9 +23,9 @@ use vbi_physics::{
     Param, PhysicsError, RoadProfile, SimulationConfig, TwoAxleParams, VehicleConfig, VehicleKind,
 };
 
-fn param_err(name: &'static str, value: impl ToString, allowed: &str) -> ModelError {
+fn param_err(name: &str, value: impl ToString, allowed: &str) -> ModelError {
     ModelError::Parameter {
-        name,
+        name: name.to_string(),
         value: value.to_string(),
         allowed: allowed.to_string(),
     }
@@ -33,17 +33,17 @@ fn param_err(name: &'static str, value: impl ToString, allowed: &str) -> ModelEr
 
 /// The variable of the default FMU naming a physics parameter id; `None` for parameters the
 /// FMU does not expose (they are derived from others, or belong to vehicles beyond the first).
-pub fn variable_of(param: Param) -> Option<&'static str> {
-    variable_in(default_layout(), &[Some(0)], param)
+pub fn variable_of(param: Param) -> Option<String> {
+    variable_in(default_layout(), &[Some(0)], param).map(str::to_string)
 }
 
 /// The variable of `layout` naming a physics parameter id; `vehicles[k]` is the slot of
 /// vehicle k of the configuration.
-pub fn variable_in(
-    layout: &'static Layout,
+pub fn variable_in<'a>(
+    layout: &'a Layout,
     vehicles: &[Option<usize>],
     param: Param,
-) -> Option<&'static str> {
+) -> Option<&'a str> {
     let wanted = match param {
         Param::Vehicle { index, field } => {
             let slot = vehicles.get(index).copied().flatten()?;
@@ -72,7 +72,7 @@ pub fn variable_in(
 }
 
 /// A physics error as the FMU reports it: a parameter error names `layout`'s variable.
-fn physics_err(layout: &'static Layout, vehicles: &[Option<usize>], e: PhysicsError) -> ModelError {
+fn physics_err(layout: &Layout, vehicles: &[Option<usize>], e: PhysicsError) -> ModelError {
     if let PhysicsError::ParamOutOfRange {
         param,
         value,
@@ -81,7 +81,7 @@ fn physics_err(layout: &'static Layout, vehicles: &[Option<usize>], e: PhysicsEr
     {
         if let Some(name) = variable_in(layout, vehicles, *param) {
             return ModelError::Parameter {
-                name,
+                name: name.to_string(),
                 value: vbi_physics::error::number(*value),
                 allowed: allowed.to_string(),
             };
@@ -91,7 +91,7 @@ fn physics_err(layout: &'static Layout, vehicles: &[Option<usize>], e: PhysicsEr
 }
 
 /// The row (value reference and row) of global parameter `g` in `layout`.
-fn global_row(layout: &'static Layout, g: Global) -> (usize, &'static str) {
+fn global_row(layout: &Layout, g: Global) -> (usize, &str) {
     layout
         .rows
         .iter()
@@ -99,11 +99,7 @@ fn global_row(layout: &'static Layout, g: Global) -> (usize, &'static str) {
         .map_or((usize::MAX, ""), |i| (i, layout.rows[i].name.as_str()))
 }
 
-fn check_sensors(
-    layout: &'static Layout,
-    values: &Values,
-    deck_length: f64,
-) -> Result<(), ModelError> {
+fn check_sensors(layout: &Layout, values: &Values, deck_length: f64) -> Result<(), ModelError> {
     for (i, row) in layout.rows.iter().enumerate() {
         if let Binding::SensorX(_) = row.binding {
             let x = values.real_at(i);
@@ -150,7 +146,7 @@ fn read_profile(path: &Path) -> Result<String, ModelError> {
 }
 
 fn road(
-    layout: &'static Layout,
+    layout: &Layout,
     values: &Values,
     resources: Option<&Path>,
     cfg: &SimulationConfig,
@@ -223,7 +219,7 @@ pub fn build_config(
 }
 
 /// The kind named by slot `k`'s row `row` (`none` = an empty slot).
-fn slot_kind(row: &'static str, name: &str) -> Result<Option<VehicleKind>, ModelError> {
+fn slot_kind(row: &str, name: &str) -> Result<Option<VehicleKind>, ModelError> {
     if name == "none" {
         return Ok(None);
     }
@@ -247,7 +243,7 @@ fn slot_kind(row: &'static str, name: &str) -> Result<Option<VehicleKind>, Model
 /// A slot's kind starts from its own defaults; a kind parameter row whose value is its start
 /// value leaves the kind's default (rows shared by several kinds start at the first kind's).
 pub fn build_config_for(
-    layout: &'static Layout,
+    layout: &Layout,
     values: &Values,
     resources: Option<&Path>,
 ) -> Result<(SimulationConfig, Vec<Option<usize>>), ModelError> {
@@ -326,7 +322,7 @@ pub fn build_config_for(
 #[cfg(test)]
 mod tests {
     use super::super::build::Build;
-    use super::super::layout::interned;
+    use super::super::layout::shared;
     use super::super::values::Value;
     use super::super::variables::Vr;
     use super::*;
@@ -362,7 +358,7 @@ mod tests {
     /// the default FMU's configuration.
     #[test]
     fn slot_build_with_one_two_axle_is_the_default_configuration() {
-        let layout = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let layout = &shared(Build::with_slots(3, 4, 4)).unwrap();
         let values = Values::for_layout(layout);
         let (cfg, slots) = build_config_for(layout, &values, None).unwrap();
         assert_eq!(cfg, SimulationConfig::paper_example2());
@@ -371,7 +367,7 @@ mod tests {
 
     #[test]
     fn slot_build_errors_name_the_slot_variable() {
-        let layout = interned(Build::with_slots(3, 4, 4)).unwrap();
+        let layout = &shared(Build::with_slots(3, 4, 4)).unwrap();
         let set = |values: &mut Values, name: &str, value: Value| {
             values.set_at(layout.by_name(name).unwrap().0 as usize, value)
         };
