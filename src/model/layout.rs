@@ -931,8 +931,8 @@ fn slot_parameters(rows: &mut Vec<Row>, k: usize, kinds: &[KindTable], union: &[
         .with(
             format!(
                 "TOML file of slot {n}'s vehicle (its kind and parameters, e.g. a train): a file \
-                 name relative to the FMU's resources folder or an absolute file URI; empty = \
-                 vehicle[{n}].kind and its parameters"
+                 name relative to the FMU's resources folder, an absolute path or a file URI; \
+                 empty = vehicle[{n}].kind and its parameters"
             ),
             Binding::SlotFile(k),
         ),

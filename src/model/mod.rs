@@ -20,6 +20,7 @@ pub mod units;
 pub mod uri;
 pub mod values;
 pub mod variables;
+pub mod vehicle_file;
 
 pub use error::ModelError;
 pub use guid::guid;

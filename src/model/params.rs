@@ -11,10 +11,13 @@
 //! `road.nMax`, sampled every `dx = 1 / (8 nMax)` from `min(0, x0) - D - 10 m` to
 //! `max(deck length, x0) + 200 m`.
 use super::error::ModelError;
-use super::layout::{default_layout, global_rows, table_kinds, Binding, Field, Global, Layout};
+use super::layout::{
+    default_layout, global_rows, table_kinds, Binding, Field, Global, Layout, Row,
+};
 use super::uri::resolve_resource;
 use super::values::Values;
 use super::variables::Start;
+use super::vehicle_file::{self, MAX_VEHICLE_FILE_BYTES};
 use std::path::Path;
 use vbi_physics::error::RoadField;
 use vbi_physics::vehicle::KindParams;
@@ -118,29 +121,27 @@ fn check_sensors(layout: &Layout, values: &Values, deck_length: f64) -> Result<(
 /// Largest road profile file read (bytes): 1e7 samples of about 40 characters.
 pub const MAX_PROFILE_BYTES: u64 = 400 << 20;
 
-/// Reads a road profile table. Only a regular file of at most [`MAX_PROFILE_BYTES`] is read:
-/// a device such as `/dev/zero` would never end, a FIFO would block the importer.
-fn read_profile(path: &Path) -> Result<String, ModelError> {
+/// Reads the file of `variable` (a road profile table, a vehicle file). Only a regular file of
+/// at most `max_bytes` is read: a device such as `/dev/zero` would never end, a FIFO would
+/// block the importer.
+fn read_text(variable: &str, path: &Path, max_bytes: u64) -> Result<String, ModelError> {
     use std::io::Read;
     let fail = |what: String| ModelError::Resource {
-        reason: format!(
-            "cannot read road.profileFile \"{}\": {what}",
-            path.display()
-        ),
+        reason: format!("cannot read {variable} \"{}\": {what}", path.display()),
     };
     let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
     if !meta.is_file() {
         return Err(fail("not a regular file".into()));
     }
-    if meta.len() > MAX_PROFILE_BYTES {
+    if meta.len() > max_bytes {
         return Err(fail(format!(
-            "{} bytes is more than the {MAX_PROFILE_BYTES} allowed",
+            "{} bytes is more than the {max_bytes} allowed",
             meta.len()
         )));
     }
     let mut text = String::new();
     std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_PROFILE_BYTES).read_to_string(&mut text))
+        .and_then(|f| f.take(max_bytes).read_to_string(&mut text))
         .map_err(|e| fail(e.to_string()))?;
     Ok(text)
 }
@@ -165,10 +166,9 @@ fn road(
         if gd > 0.0 {
             return Err(param_err(gd_name, gd, "0 when road.profileFile is set"));
         }
-        let path = resolve_resource(file, resources).map_err(|e| ModelError::Resource {
-            reason: format!("road.profileFile: {e}"),
-        })?;
-        return RoadProfile::parse_csv(&read_profile(&path)?).map_err(|e| ModelError::Resource {
+        let path = resolve_resource("road.profileFile", file, resources)?;
+        let text = read_text("road.profileFile", &path, MAX_PROFILE_BYTES)?;
+        return RoadProfile::parse_csv(&text).map_err(|e| ModelError::Resource {
             reason: format!("road.profileFile \"{}\": {e}", path.display()),
         });
     }
@@ -176,9 +176,20 @@ fn road(
         return Ok(RoadProfile::Flat);
     }
     let seed = values.integer_at(seed_at);
-    let veh = &cfg.vehicles[0];
-    let x_start = veh.x0.min(0.0) - veh.length() - 10.0;
-    let x_end = cfg.bridge.deck_length().max(veh.x0) + 200.0;
+    // From behind the last axle of the vehicle furthest back to 200 m past the deck or the
+    // furthest vehicle.
+    let x_start = cfg
+        .vehicles
+        .iter()
+        .map(|v| v.x0.min(0.0) - v.length())
+        .fold(0.0, f64::min)
+        - 10.0;
+    let x_end = cfg
+        .vehicles
+        .iter()
+        .map(|v| v.x0)
+        .fold(cfg.bridge.deck_length(), f64::max)
+        + 200.0;
     let n_max = values.real_at(n_max_at);
     let iso = Iso8608 {
         gd_n0: gd,
@@ -231,9 +242,51 @@ fn slot_kind(row: &str, name: &str) -> Result<Option<VehicleKind>, ModelError> {
             param_err(
                 row,
                 format!("\"{name}\""),
-                &format!("{} or none", kinds.join(", ")),
+                &format!(
+                    "{} or none; a moving_force or a train comes from a vehicle file \
+                     (vehicle[k].file)",
+                    kinds.join(", ")
+                ),
             )
         })
+}
+
+/// For a refused vehicle parameter: the vehicle's index in the configuration, the parameter's
+/// key as a vehicle file writes it (`m3`, `axle[2].P`, `car[3].offset`; a car's own
+/// parameters by their names), its value and the allowed range.
+fn file_key(e: &PhysicsError) -> Option<(usize, String, String, String)> {
+    let PhysicsError::ParamOutOfRange {
+        param,
+        value,
+        allowed,
+    } = e
+    else {
+        return None;
+    };
+    let (index, key) = match *param {
+        Param::Vehicle { index, field } => (index, field.to_string()),
+        Param::Axle { index, axle, field } => (index, format!("axle[{}].{field}", axle + 1)),
+        Param::Car { index, car, field } => (index, format!("car[{}].{field}", car + 1)),
+        _ => return None,
+    };
+    let value = vbi_physics::error::number(*value);
+    Some((index, key, value, allowed.to_string()))
+}
+
+fn start_string(row: &Row) -> &'static str {
+    match row.start {
+        Start::String(s) => s,
+        _ => "",
+    }
+}
+
+/// The vehicle of slot file row `row` (file name `name`).
+fn slot_file(row: &str, name: &str, resources: Option<&Path>) -> Result<VehicleKind, ModelError> {
+    let path = resolve_resource(row, name, resources)?;
+    let text = read_text(row, &path, MAX_VEHICLE_FILE_BYTES)?;
+    vehicle_file::parse(&text).map_err(|e| ModelError::Resource {
+        reason: format!("{row} \"{}\": {e}", path.display()),
+    })
 }
 
 /// Builds and validates the simulation configuration of `layout` from the parameter values:
@@ -255,9 +308,32 @@ pub fn build_config_for(
         Some(_) => vec![None; slots],
     };
     let mut starts = vec![(0.0, 0.0); slots];
+    // Per slot, the row of its vehicle file when it has one.
+    let mut file_of: Vec<Option<usize>> = vec![None; slots];
+    let mut kind_row = vec![usize::MAX; slots];
     for (i, row) in layout.rows.iter().enumerate() {
-        if let Binding::SlotKind(k) = row.binding {
-            kinds[k] = slot_kind(&row.name, values.string_at(i))?;
+        match row.binding {
+            Binding::SlotKind(k) => {
+                kinds[k] = slot_kind(&row.name, values.string_at(i))?;
+                kind_row[k] = i;
+            }
+            Binding::SlotFile(k) if !values.string_at(i).is_empty() => {
+                let kind_at = kind_row[k];
+                if values.string_at(kind_at) != start_string(&layout.rows[kind_at]) {
+                    return Err(param_err(
+                        &layout.rows[kind_at].name,
+                        format!("\"{}\"", values.string_at(kind_at)),
+                        &format!(
+                            "\"{}\" (its start value) when {} gives the vehicle",
+                            start_string(&layout.rows[kind_at]),
+                            row.name
+                        ),
+                    ));
+                }
+                kinds[k] = Some(slot_file(&row.name, values.string_at(i), resources)?);
+                file_of[k] = Some(i);
+            }
+            _ => {}
         }
     }
     for (i, row) in layout.rows.iter().enumerate() {
@@ -278,18 +354,22 @@ pub fn build_config_for(
             Binding::SlotV0(k) => starts[k].1 = values.real_at(i),
             Binding::SlotParam { slot, name } => {
                 let x = values.real_at(i);
-                if let Some(kind) = kinds[slot].as_mut() {
+                if let Some(file) = file_of[slot] {
+                    if row.start != Start::Real(x) {
+                        return Err(param_err(
+                            &row.name,
+                            x,
+                            &format!(
+                                "its start value: {} gives the vehicle and its parameters",
+                                layout.rows[file].name
+                            ),
+                        ));
+                    }
+                } else if let Some(kind) = kinds[slot].as_mut() {
                     if row.start != Start::Real(x) || layout.build.slots.is_none() {
                         kind.set_param(name, x);
                     }
                 }
-            }
-            Binding::SlotFile(_) if !values.string_at(i).is_empty() => {
-                return Err(param_err(
-                    &row.name,
-                    format!("\"{}\"", values.string_at(i)),
-                    "empty: this FMU does not read vehicle files yet",
-                ));
             }
             _ => {}
         }
@@ -306,8 +386,22 @@ pub fn build_config_for(
             })
         })
         .collect();
-    cfg.validate()
-        .map_err(|e| physics_err(layout, &slot_of, e))?;
+    cfg.validate().map_err(|e| match file_key(&e) {
+        // A vehicle from a file: its parameters have no variables; the file's key is named.
+        Some((v, key, value, allowed)) if file_of[slot_of[v].unwrap_or(0)].is_some() => {
+            let file = file_of[slot_of[v].unwrap_or(0)].unwrap_or(0);
+            ModelError::Parameter {
+                name: format!(
+                    "{} \"{}\": {key}",
+                    layout.rows[file].name,
+                    values.string_at(file)
+                ),
+                value,
+                allowed,
+            }
+        }
+        _ => physics_err(layout, &slot_of, e),
+    })?;
     check_sensors(layout, values, cfg.bridge.deck_length())?;
     cfg.roughness = road(layout, values, resources, &cfg)?;
     let mut vehicle_of = vec![None; slots];

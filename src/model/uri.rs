@@ -100,11 +100,17 @@ pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, ModelError> {
     bytes_to_path(bytes).ok_or_else(|| bad(uri, "the path is not valid UTF-8"))
 }
 
-/// Locates the road profile: an absolute `file:` URI, an absolute path, or a name relative to
-/// the resources folder.
-pub fn resolve_resource(name: &str, resources: Option<&Path>) -> Result<PathBuf, ModelError> {
+/// Locates the file that variable `variable` names (a road profile, a vehicle file): an
+/// absolute `file:` URI, an absolute path, or a name relative to the resources folder.
+pub fn resolve_resource(
+    variable: &str,
+    name: &str,
+    resources: Option<&Path>,
+) -> Result<PathBuf, ModelError> {
     if is_file_uri(name) {
-        return file_uri_to_path(name);
+        return file_uri_to_path(name).map_err(|e| ModelError::Resource {
+            reason: format!("{variable}: {e}"),
+        });
     }
     let as_path = Path::new(name);
     if as_path.is_absolute() {
@@ -114,7 +120,7 @@ pub fn resolve_resource(name: &str, resources: Option<&Path>) -> Result<PathBuf,
         Some(dir) => Ok(dir.join(as_path)),
         None => Err(ModelError::Resource {
             reason: format!(
-                "road.profileFile = \"{name}\" is relative, but the instance got no usable resource location (fmuResourceLocation)"
+                "{variable} = \"{name}\" is relative, but the instance got no usable resource location (fmuResourceLocation)"
             ),
         }),
     }
@@ -173,13 +179,13 @@ mod tests {
     fn resources() {
         let dir = Path::new("/r");
         assert_eq!(
-            resolve_resource("a b.csv", Some(dir)).unwrap(),
+            resolve_resource("road.profileFile", "a b.csv", Some(dir)).unwrap(),
             PathBuf::from("/r/a b.csv")
         );
         assert_eq!(
-            resolve_resource("file:///x/y.csv", None).unwrap(),
+            resolve_resource("road.profileFile", "file:///x/y.csv", None).unwrap(),
             PathBuf::from("/x/y.csv")
         );
-        assert!(resolve_resource("y.csv", None).is_err());
+        assert!(resolve_resource("road.profileFile", "y.csv", None).is_err());
     }
 }
