@@ -15,6 +15,7 @@
 //! - A step checks its communication point against the instance time within
 //!   `1e-9 * max(|t|, h)`; a step of `h < 1e-9 * solver.dt` only advances the time; an input
 //!   derivative applies to the next step only.
+use super::contact_watch::ContactWatch;
 use super::error::ModelError;
 use super::fmu_state::Snapshot;
 use super::layout::{Binding, Layout, Row};
@@ -50,6 +51,8 @@ pub struct Instance {
     inputs: Vec<AccelerationInput>,
     /// The output rows resolved against `sim` (built with it).
     plan: Option<OutputPlan>,
+    /// The check of the contact forces after each step (built with `sim`).
+    contact_watch: ContactWatch,
     /// The parameters the last build failed for, with its error: reading outputs again with
     /// the same parameters (a master polling them) returns the error at once instead of
     /// repeating a build that may take seconds (an eigen solve, a road synthesis). Refusals
@@ -96,6 +99,7 @@ impl Instance {
             sim: None,
             sim_values: None,
             plan: None,
+            contact_watch: ContactWatch::default(),
             refused: None,
             time: 0.0,
             start_time: 0.0,
@@ -210,6 +214,7 @@ impl Instance {
         self.ensure_simulation()?;
         if let Some(sim) = self.sim.as_mut() {
             sim.reset();
+            self.contact_watch.restart(sim);
         }
         self.time = self.start_time;
         self.last_successful_time = self.start_time;
@@ -248,6 +253,7 @@ impl Instance {
         let plan = OutputPlan::with_slots(&self.layout, &sim, &values, &vehicle_of);
         self.inputs = vec![AccelerationInput::held(0.0); sim.config().vehicles.len()];
         self.plan = Some(plan);
+        self.contact_watch = ContactWatch::new(&sim, &self.layout, &vehicle_of);
         self.vehicle_of = vehicle_of;
         self.sim = Some(sim);
         self.sim_values = Some(values);
@@ -511,6 +517,9 @@ impl Instance {
         if h >= TIME_TOLERANCE * dt {
             let sim = self.sim.as_mut().ok_or(ModelError::NoSimulation)?;
             sim.step(h, &self.inputs)?;
+            for warning in self.contact_watch.check(sim) {
+                self.note(LogCategory::StatusWarning, Level::Warning, || warning);
+            }
         }
         self.time = t + h;
         self.last_successful_time = self.time;
@@ -566,7 +575,10 @@ impl Instance {
                 let reuse = matches!(&self.sim_values, Some(v) if v.same_parameters_in(layout, &snap.values));
                 match self.sim.as_mut() {
                     // Simulation::restore checks everything before it changes anything.
-                    Some(sim) if reuse => sim.restore(state)?,
+                    Some(sim) if reuse => {
+                        sim.restore(state)?;
+                        self.contact_watch.restart(sim);
+                    }
                     _ => {
                         // Built and restored aside: a snapshot that fails to restore leaves
                         // the instance's simulation and its parameters as they were.

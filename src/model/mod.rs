@@ -6,6 +6,7 @@
 #![forbid(unsafe_code)]
 
 pub mod build;
+pub mod contact_watch;
 pub mod description;
 pub mod error;
 pub mod fmu_state;

@@ -115,6 +115,8 @@ pub struct Simulation {
     state: State,
     initial: State,
     counters: Counters,
+    /// Per contact, the integral of its force over time since the build (N·s).
+    impulses: Vec<f64>,
 }
 
 /// Relative tolerance under which a substep counts as equal to dt.
@@ -231,7 +233,9 @@ impl Simulation {
         };
         let mut masses = crossing::MassInverses::new(&bridge, &vehicles)?;
         initial.bridge.a = initial_bridge_acceleration(&mesh, &contacts, &initial, &mut masses);
+        let impulses = vec![0.0; contacts.len()];
         Ok(Simulation {
+            impulses,
             config,
             mesh,
             bridge,
@@ -443,6 +447,9 @@ impl Simulation {
             v.motion.advance(a0, input.slope, sub);
         }
         self.update_contacts();
+        for (i, c) in self.impulses.iter_mut().zip(&self.state.contacts) {
+            *i += 0.5 * sub * c.force;
+        }
         let operator = match (use_main, self.other_operator.as_mut()) {
             (false, Some(op)) => op,
             _ => &mut self.operator,
@@ -461,7 +468,19 @@ impl Simulation {
             .map_err(|_| PhysicsError::NonFinite { time })?;
         self.state.steps += 1;
         self.counters.steps += 1;
+        for (i, c) in self.impulses.iter_mut().zip(&self.state.contacts) {
+            *i += 0.5 * sub * c.force;
+        }
         Ok(())
+    }
+
+    /// Per contact (per vehicle, per wheel: vertical then longitudinal, as
+    /// [`Simulation::contacts`]), the integral of its force over time since the build (N·s,
+    /// trapezoidal over the substeps; not part of the [`State`], so it runs on across a
+    /// restore). The difference of two readings over their time interval is the force
+    /// averaged over it, whatever the substeps: what a check of the contact forces reads.
+    pub fn contact_impulses(&self) -> &[f64] {
+        &self.impulses
     }
 }
 
