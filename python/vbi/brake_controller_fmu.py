@@ -12,7 +12,7 @@ time and its slope over the next step, for the bridge FMU's fmi2SetRealInputDeri
 event (Boolean: flips from false to true when braking starts), indicator (m; the event
 indicator, braking starts when it reaches 0). In a Gauss-Seidel master the bridge steps first;
 the controller's doStep(t, h) then reads the measurement at t + h and sets its outputs for
-t + h. The internal state (braking, the command) is held in variables, so
+t + h. The internal state (braking, stopped, the command) is held in variables, so
 fmi2GetFMUstate / fmi2SetFMUstate (--handle-state) roll it back exactly.
 """
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
@@ -38,6 +38,7 @@ class BrakeController(Fmi2Slave):
         self.event = False
         self.indicator = 0.0
         self.braking = False
+        self.stopped = False
         self.a_cmd = 0.0
         self.t_last = 0.0
         for name in ("x_target", "a_brake", "a_max", "j_max", "control_dt"):
@@ -49,19 +50,22 @@ class BrakeController(Fmi2Slave):
             self.register_variable(Real(name, causality=Fmi2Causality.output))
         self.register_variable(Boolean("event", causality=Fmi2Causality.output))
         self.register_variable(Boolean("braking", causality=Fmi2Causality.local))
+        self.register_variable(Boolean("stopped", causality=Fmi2Causality.local))
         self.register_variable(Real("a_cmd", causality=Fmi2Causality.local))
         self.register_variable(Real("t_last", causality=Fmi2Causality.local))
 
     def _law(self) -> StopAtTarget:
         law = StopAtTarget(self.x_target, self.a_brake, self.a_max, self.j_max)
-        law.braking, law.a, law.slope = bool(self.braking), float(self.a_cmd), float(self.a0_slope)
+        law.braking, law.stopped = bool(self.braking), bool(self.stopped)
+        law.a, law.slope = float(self.a_cmd), float(self.a0_slope)
         return law
 
     def _update(self, t: float) -> None:
         law = self._law()
         self.a0, self.a0_slope = law.update(t, self.vehicle_x, self.vehicle_v, t - self.t_last,
                                             self.control_dt)
-        self.braking, self.a_cmd, self.t_last = law.braking, law.a, t
+        self.braking, self.stopped, self.a_cmd, self.t_last = (law.braking, law.stopped, law.a,
+                                                                t)
         self.event = law.braking
         self.indicator = law.indicator(self.vehicle_x, self.vehicle_v)
 

@@ -12,7 +12,10 @@ Stop at a target position, with a deceleration limit a_max and a jerk limit j_ma
   the current state, a_req = v^2 / (2 (x_target - x)), clipped to a_max; the command a0 moves
   towards -a_req at most at j_max (a0 is ramped over each control step: value + slope, the
   bridge FMU follows the ramp through fmi2SetRealInputDerivatives), so |da0/dt| <= j_max.
-* stopped (v = 0), a0 ramps back to 0 (the FMU keeps a vehicle at v = 0 stopped while a0 <= 0).
+* stopped (v = 0 while braking), a0 ramps back to 0 (the FMU keeps a vehicle at v = 0 stopped
+  while a0 <= 0), and the law is done: the ramp's end, a0 = 0 to round-off (1e-18 m/s2 above
+  it, say), sets the vehicle creeping at 1e-33 m/s, which is not a reason to brake again (at
+  the target that would ask for a_max, and a0 would chatter between 0 and -j_max h).
 """
 from __future__ import annotations
 
@@ -48,6 +51,7 @@ class StopAtTarget:
         self.x_target, self.a_brake, self.a_max, self.j_max = x_target, a_brake, a_max, j_max
         self.tol = tol
         self.braking = False
+        self.stopped = False  # braked to v = 0: a0 back to 0, for good
         self.a = 0.0          # the command a0 at the current time
         self.slope = 0.0      # its slope over the current control step
         self.t_event = None
@@ -62,7 +66,9 @@ class StopAtTarget:
         self.a += self.slope * h_elapsed
         if not self.braking and self.indicator(x, v) <= self.tol:
             self.braking, self.t_event = True, t
-        if self.braking and v > 0.0:
+        if self.braking and v == 0.0:
+            self.stopped = True
+        if self.braking and not self.stopped:
             d = self.x_target - x
             a_req = v * v / (2.0 * d) if d > 1e-9 else self.a_max
             target = -min(a_req, self.a_max)
