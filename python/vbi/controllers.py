@@ -119,13 +119,64 @@ def track_speed(model, v_ref=speed_profile, v0=30.0, kp=2.0, a_max=4.0, j_max=10
     return ctl, res
 
 
-def plot(res, title, path, x_target=None, v_ref=None, t_event=None, a_limits=None):
-    """Speed (and target), position (and target), a0 command with its limits, deck response;
-    the braking start (t_event) is marked and named."""
+def geometry(model: Model, start_values: dict) -> dict:
+    """The keywords of `figure` that come from the start values: the sensors' x, the deck
+    length and the wheelbase (D1 + D2)."""
+    value = lambda n: float(start_values.get(n, model.start(n)))  # noqa: E731
+    return {"sensors": {f"sensor[{k}]": value(f"sensor[{k}].x") for k in range(1, 5)},
+            "deck_length": value("bridge.nSpans") * value("bridge.spanLength"),
+            "wheelbase": value("vehicle.D1") + value("vehicle.D2")}
+
+
+def plot(res, title, path, **kw):
+    """<path>: the figure of `figure` (same keywords)."""
+    import matplotlib.pyplot as plt
+
+    fig = figure(res, title, **kw)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def crossing(t, x, level: float) -> float | None:
+    """The first time x(t) reaches `level` (linear between samples), None if it does not."""
+    i = int(np.argmax(x >= level))
+    if x[i] < level:
+        return None
+    if i == 0:
+        return float(t[0])
+    return float(t[i - 1] + (level - x[i - 1]) / (x[i] - x[i - 1]) * (t[i] - t[i - 1]))
+
+
+def events(res, t_event=None, deck_length=None, wheelbase=None) -> list[tuple[float, str]]:
+    """The moments the plots mark: braking starts, the vehicle stops (v = 0 after braking),
+    the rear axle leaves the deck."""
+    t, v, x = res["time"], res["vehicle.v"], res["vehicle.x"]
+    out = []
+    if t_event is not None:
+        out.append((t_event, f"braking starts, t = {t_event:.3f} s"))
+        at_rest = np.nonzero((v == 0.0) & (t >= t_event))[0]
+        if at_rest.size:
+            i = int(at_rest[0])
+            out.append((float(t[i]), f"at rest, x = {x[i]:.3f} m"))
+    if deck_length is not None and wheelbase is not None:
+        t_off = crossing(t, x, deck_length + wheelbase)
+        if t_off is not None:
+            out.append((t_off, "rear axle leaves deck"))
+    return sorted(out)
+
+
+def figure(res, title, x_target=None, v_ref=None, t_event=None, a_limits=None,
+           sensors=None, deck_length=None, wheelbase=None):
+    """Speed (and target), position (and target, deck end), a0 command with its limits, deck
+    response at the sensors (`sensors`: name -> x); the braking start (t_event), the stop and
+    the rear axle leaving the deck (with `deck_length` and `wheelbase`) marked and named."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from .plots import finish, legend_clear, mark_events
 
     t = res["time"]
     fig, ax = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True)
@@ -134,12 +185,17 @@ def plot(res, title, path, x_target=None, v_ref=None, t_event=None, a_limits=Non
     if v_ref is not None:
         ax[0].plot(t, v_ref(t), "--", color="k", lw=1.0, label="v_ref (target speed)")
     ax[0].set_ylabel("v (m/s)")
-    ax[0].legend(fontsize=9)
+    ax[0].set_title("Speed")
+    legend_clear(ax[0], fontsize=9)
     ax[1].plot(t, res["vehicle.x"], label="front axle x")
     if x_target is not None:
         ax[1].axhline(x_target, color="r", ls="--", lw=0.8, label=f"target {x_target:g} m")
-    ax[1].legend(fontsize=9)
+    if deck_length is not None:
+        ax[1].axhline(deck_length, color="0.3", ls=":", lw=0.9,
+                      label=f"deck end, x = {deck_length:g} m")
+    legend_clear(ax[1], fontsize=9)
     ax[1].set_ylabel("front axle x (m)")
+    ax[1].set_title("Front-axle position")
     ax[2].plot(t, res["a0"], label="a0 command")
     ax[2].plot(t, res["vehicle.a"], lw=0.8, label="vehicle.a (effective)")
     if a_limits is not None:
@@ -148,24 +204,20 @@ def plot(res, title, path, x_target=None, v_ref=None, t_event=None, a_limits=Non
         ax[2].plot([], [], color="0.4", ls=":", lw=0.8,
                    label="±a_max" if len(a_limits) == 2 else "-a_max (limit)")
     ax[2].set_ylabel("a0 (m/s²)")
-    ax[2].legend(fontsize=9)
+    ax[2].set_title("a0: the command, and the vehicle's averaged acceleration")
+    legend_clear(ax[2], fontsize=9)
+    where = sensors or {}
     for k, c in ((1, "C0"), (2, "C1"), (3, "C2")):
-        ax[3].plot(t, res[f"sensor[{k}].w"] * 1e3, lw=0.8, color=c, label=f"sensor[{k}].w")
-    ax[3].plot(t, res["sensor[2].u"] * 1e3, lw=0.8, color="C3", label="sensor[2].u")
-    ax[3].set_ylabel("deck displacement (mm; w up +, u +X)")
-    ax[3].legend(fontsize=8)
-    for a in ax:
-        a.grid(True, lw=0.3)
-        if t_event is not None:
-            a.axvline(t_event, color="0.5", ls="--", lw=0.8)
-    if t_event is not None:
-        ax[0].annotate(f"braking starts, t = {t_event:.3f} s", (t_event, 0.02),
-                       xycoords=("data", "axes fraction"), fontsize=9, rotation=90,
-                       ha="right", va="bottom", color="0.3")
+        x = f" (x = {where[f'sensor[{k}]']:g} m)" if f"sensor[{k}]" in where else ""
+        ax[3].plot(t, res[f"sensor[{k}].w"] * 1e3, lw=0.8, color=c, label=f"sensor[{k}].w{x}")
+    x = f" (x = {where['sensor[2]']:g} m)" if "sensor[2]" in where else ""
+    ax[3].plot(t, res["sensor[2].u"] * 1e3, lw=0.8, color="C3", label=f"sensor[2].u{x}")
+    ax[3].set_ylabel("w, u (mm)")
+    ax[3].set_title("Deck displacements at the sensors (w up +, u +X)")
+    legend_clear(ax[3], fontsize=8)
+    mark_events(ax, events(res, t_event, deck_length, wheelbase), label_axes=[ax[0], ax[1]])
     ax[2].set_xlabel("t (s)")
     ax[3].set_xlabel("t (s)")
     fig.suptitle(title, fontsize=12)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    finish(fig)
+    return fig

@@ -79,15 +79,30 @@ def relative_difference(t_fe, y_fe, t_semi, y_semi) -> float:
 
 def run_example(ex: str, model: Model, semi_dir: Path, fig_path: Path,
                 semi_dt: float = SEMI_DT) -> list[tuple]:
+    """The cases of example `ex` through the FMU, against their semi-theoretical CSVs; writes
+    the figure (example_figure) to fig_path and returns the rows (example, case, channel,
+    max diff / peak, peak)."""
+    runs = []
+    for scn_name, semi_name, _ in CASES[ex]:
+        res = scn_mod.run(scn_mod.load(case_file(scn_name)), model, progress=False)
+        runs.append((res, read_semi(semi_dir / f"{semi_name}_semi.csv")))
+    fig, rows = example_figure(ex, runs, semi_dt)
+    fig_path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(fig_path, dpi=90)
+    plt.close(fig)
+    return rows
+
+
+def example_figure(ex: str, runs, semi_dt: float = SEMI_DT):
+    """(the figure, the rows) of example `ex`: `runs` holds per case of CASES[ex] the FE
+    result and the semi-theoretical one (name -> array, "time" included). Each panel's
+    difference is written above it, right-aligned (inside, it covered the curves)."""
     cases, channels = CASES[ex], CHANNELS[ex]
     fig, axes = plt.subplots(len(channels), len(cases),
                              figsize=(5.0 * len(cases), 2.2 * len(channels) + 1.0),
                              sharex="col", squeeze=False)
     rows = []
-    for j, (scn_name, semi_name, title) in enumerate(cases):
-        scn = scn_mod.load(case_file(scn_name))
-        res = scn_mod.run(scn, model, progress=False)
-        semi = read_semi(semi_dir / f"{semi_name}_semi.csv")
+    for j, ((scn_name, _, title), (res, semi)) in enumerate(zip(cases, runs)):
         t = res["time"]
         for i, (ch, label, scale, unit) in enumerate(channels):
             ax = axes[i, j]
@@ -97,14 +112,15 @@ def run_example(ex: str, model: Model, semi_dir: Path, fig_path: Path,
                     label="FE scheme (FMU, 6 el./span, dt = 1 ms)")
             d = relative_difference(t, res[ch], semi["time"], semi[ch])
             rows.append((ex, scn_name, ch, d, float(np.max(np.abs(semi[ch])))))
-            ax.text(0.99, 0.04, f"max diff {100 * d:.2f}% of peak", transform=ax.transAxes,
-                    ha="right", va="bottom", fontsize=9)
+            ax.set_title(f"max diff {100 * d:.2f}% of peak", loc="right", fontsize=9)
             ax.tick_params(labelsize=9)
             ax.grid(True, lw=0.3)
             if j == 0:
                 ax.set_ylabel(f"{label}\n({unit})", fontsize=10)
-            if i == 0:
-                ax.set_title(title, fontsize=11)
+            if i == 0:  # the case's name above the line of the difference
+                ax.annotate(title, (0.5, 1.0), xycoords="axes fraction", xytext=(0, 20),
+                            textcoords="offset points", ha="center", va="bottom",
+                            fontsize=11)
             if i == len(channels) - 1:
                 ax.set_xlabel("t (s)", fontsize=10)
     # one legend for the figure, above the panels (inside one it hid the curves)
@@ -116,10 +132,7 @@ def run_example(ex: str, model: Model, semi_dir: Path, fig_path: Path,
     fig.suptitle(f"{name}: FE scheme through the FMU vs the semi-theoretical scheme", fontsize=13,
                  y=0.995)
     fig.tight_layout(rect=(0, 0, 1, 0.93))
-    fig_path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(fig_path, dpi=90)
-    plt.close(fig)
-    return rows
+    return fig, rows
 
 
 def write_doc(path: Path, rows: list[tuple], figure_paths: list[Path], semi_dir: Path,

@@ -52,8 +52,6 @@ PIERS = (1, 2, 3, 4)
 CHANNELS = ("w", "u", "V")
 SHEAR_FILTER = FILTER    # s: centred moving-average window of the pier base shear
 OUTPUT_INTERVAL = 1e-3   # s: every Newmark step (solver.dt) so the shear filter sees no aliasing
-TITLES = {"w": "deck midspan deflection", "u": "deck longitudinal displacement (sensor[2].u)",
-          "V": f"pier base shear ({SHEAR_FILTER * 1e3:g} ms moving average)"}
 
 
 def model_from_bytes(fmu_bytes: bytes) -> Model:
@@ -311,7 +309,40 @@ for _k in PIERS:
     UNITS.update({f"V{_k}": "N", f"static_V{_k}": "N"})
 
 
+TITLES = {"w": "deck midspan deflection (governing span)",
+          "u": "deck longitudinal displacement (sensor[2].u)",
+          "V": f"pier base shear ({SHEAR_FILTER * 1e3:g} ms moving average, governing pier)"}
+GOVERNING = {"w": ("span_w", "span"), "V": ("pier_V", "pier")}  # cell notes: which one governs
+
+
+def road_of(rows) -> str:
+    """'smooth road', or the ISO 8608 road of the rows (and its seed when there is one)."""
+    gds = sorted({float(r.get("Gd", 0.0)) for r in rows})
+    if gds == [0.0]:
+        return "smooth road"
+    seeds = sorted({r["seed"] for r in rows})  # several: the title says "max over" them
+    return (f"road Gd = {', '.join(f'{g:g}' for g in gds)} m³"
+            + (f", seed {seeds[0]}" if len(seeds) == 1 else ""))
+
+
 def heatmaps(rows, out: Path, varied=()):
+    """<out>/daf_<channel>.png of heatmap_figure, one per channel."""
+    import matplotlib.pyplot as plt
+
+    paths = []
+    for ch in CHANNELS:
+        fig = heatmap_figure(rows, ch, varied)
+        p = out / f"daf_{ch}.png"
+        fig.savefig(p, dpi=90, bbox_inches="tight")
+        plt.close(fig)
+        paths.append(p)
+    return paths
+
+
+def heatmap_figure(rows, ch: str, varied=()):
+    """DAF_<ch> over v0 x deceleration, one panel per braking position; a cell over several
+    seeds or varied values shows their maximum (said in the title), with the span or pier that
+    governs it."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -320,39 +351,36 @@ def heatmaps(rows, out: Path, varied=()):
     v0s = sorted({r["v0"] for r in rows})
     ds = sorted({r["decel"] for r in rows})
     xbs = sorted({r["x_brake"] for r in rows})
-    paths = []
-    for ch in CHANNELS:
-        fig, axes = plt.subplots(1, len(xbs), figsize=(max(4.4 * len(xbs), 7.0), 4.6),
-                                 squeeze=False, layout="constrained")
-        vals = np.array([r[f"DAF_{ch}"] for r in rows])
-        vmin, vmax = float(np.nanmin(vals)), float(np.nanmax(vals))
-        for j, xb in enumerate(xbs):
-            m = np.full((len(ds), len(v0s)), np.nan)
-            for r in rows:
-                if r["x_brake"] == xb:
-                    a, b = ds.index(r["decel"]), v0s.index(r["v0"])
-                    m[a, b] = np.nanmax([m[a, b], r[f"DAF_{ch}"]])
-            ax = axes[0, j]
-            im = ax.imshow(m, origin="lower", aspect="auto", vmin=vmin, vmax=vmax, cmap="viridis")
-            for a in range(len(ds)):
-                for b in range(len(v0s)):
-                    ax.text(b, a, f"{m[a, b]:.2f}", ha="center", va="center", fontsize=10,
-                            color="w" if m[a, b] < (vmin + vmax) / 2 else "k")
-            ax.set_xticks(range(len(v0s)), [f"{v:g}" for v in v0s])
-            ax.set_yticks(range(len(ds)), [f"{d:g}" for d in ds])
-            ax.set_xlabel("v0 (m/s)", fontsize=11)
-            ax.set_ylabel("deceleration (m/s²)", fontsize=11)
-            ax.set_title(f"braking from x = {xb:g} m", fontsize=11)
-        cb = fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.9)
-        cb.set_label(f"DAF_{ch} = dynamic / static peak during braking (–)", fontsize=10)
-        over = [f"{'road seeds' if n == 'seed' else n} {', '.join(f'{v:g}' for v in vals)}"
-                for n in ("seed", *varied) if len(vals := sorted({r[n] for r in rows})) > 1]
-        over = f", max over {'; '.join(over)}" if over else ""
-        title = f"DAF of the {TITLES[ch]}, braking phase only{over}"  # wrapped to the width
-        fig.suptitle("\n".join(textwrap.wrap(title, width=int(14 * max(4.4 * len(xbs), 7.0)))),
-                     fontsize=12)
-        p = out / f"daf_{ch}.png"
-        fig.savefig(p, dpi=90, bbox_inches="tight")
-        plt.close(fig)
-        paths.append(p)
-    return paths
+    width = max(4.4 * len(xbs), 7.0)
+    fig, axes = plt.subplots(1, len(xbs), figsize=(width, 4.6), squeeze=False,
+                             layout="constrained")
+    vals = np.array([r[f"DAF_{ch}"] for r in rows])
+    vmin, vmax = float(np.nanmin(vals)), float(np.nanmax(vals))
+    for j, xb in enumerate(xbs):
+        m = np.full((len(ds), len(v0s)), np.nan)
+        which = np.zeros((len(ds), len(v0s)), dtype=object)
+        for r in rows:
+            if r["x_brake"] == xb:
+                a, b = ds.index(r["decel"]), v0s.index(r["v0"])
+                if not r[f"DAF_{ch}"] <= m[a, b]:  # the max (NaN cells taken over)
+                    m[a, b], which[a, b] = r[f"DAF_{ch}"], r.get(GOVERNING.get(ch, ("",))[0])
+        ax = axes[0, j]
+        im = ax.imshow(m, origin="lower", aspect="auto", vmin=vmin, vmax=vmax, cmap="viridis")
+        for a in range(len(ds)):
+            for b in range(len(v0s)):
+                note = f"\n{GOVERNING[ch][1]} {which[a, b]}" if ch in GOVERNING else ""
+                ax.text(b, a, f"{m[a, b]:.2f}{note}", ha="center", va="center", fontsize=10,
+                        color="w" if m[a, b] < (vmin + vmax) / 2 else "k")
+        ax.set_xticks(range(len(v0s)), [f"{v:g}" for v in v0s])
+        ax.set_yticks(range(len(ds)), [f"{d:g}" for d in ds])
+        ax.set_xlabel("v0 (m/s)", fontsize=11)
+        ax.set_ylabel("deceleration (m/s²)", fontsize=11)
+        ax.set_title(f"braking from x = {xb:g} m", fontsize=11)
+    cb = fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.9)
+    cb.set_label(f"DAF_{ch} = dynamic / static peak during braking (–)", fontsize=10)
+    over = [f"{'road seeds' if n == 'seed' else n} {', '.join(f'{v:g}' for v in vals)}"
+            for n in ("seed", *varied) if len(vals := sorted({r[n] for r in rows})) > 1]
+    over = f", max over {'; '.join(over)}" if over else ""
+    title = f"DAF of the {TITLES[ch]}, braking phase only; {road_of(rows)}{over}"
+    fig.suptitle("\n".join(textwrap.wrap(title, width=int(14 * width))), fontsize=12)
+    return fig

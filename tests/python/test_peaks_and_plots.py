@@ -101,8 +101,8 @@ def test_figures_keep_labels_and_legends_off_the_data(model, tmp_path, monkeypat
             leg = ax.get_legend()
             if leg is not None and fig is deck:
                 assert leg.get_window_extent().x0 >= ax.get_window_extent().x1
-            for text in ax.texts:  # the event names
-                assert text.xyann[1] >= 1.0
+            for text in ax.texts:  # the event names, at the top of the axes and above it
+                assert text.xy[1] == 1.0 and text.xyann[1] > 0
     labels = [t.get_text() for t in deck.axes[-1].get_legend().get_texts()]
     assert labels == [f"pier[{k}].V (x = {40 * (k - 1)} m)" for k in range(1, 5)]
     assert len(vehicle.axes) == 8  # speed, position and a0 each on its own axes
@@ -114,7 +114,8 @@ def test_sweep_title_names_seeds_only_when_there_are_several(tmp_path, monkeypat
     from vbi import sweep
     titles = []
     monkeypatch.setattr(plt.Figure, "suptitle", lambda self, t, **kw: titles.append(t))
-    row = {"v0": 20.0, "decel": 4.0, "x_brake": 0.0, "DAF_w": 1.0, "DAF_u": 1.5, "DAF_V": 1.2}
+    row = {"v0": 20.0, "decel": 4.0, "x_brake": 0.0, "DAF_w": 1.0, "DAF_u": 1.5, "DAF_V": 1.2,
+           "span_w": 1, "pier_V": 2}
     sweep.heatmaps([{**row, "seed": 1}], tmp_path)
     sweep.heatmaps([{**row, "seed": 1}, {**row, "seed": 2}], tmp_path)
     assert not any("seeds" in t for t in titles[:3])

@@ -110,6 +110,7 @@ def run(args) -> int:
             ctl, res = C.stop_at_target(model, args.x_target, v0, args.a_brake, a_max, j_max,
                                         args.dt, extra)
             err = res["vehicle.x"][-1] - args.x_target
+            where = C.geometry(model, extra)
             js = closed_loop_table(res, model, out / "controller_stop.csv",
                                    {"mode": "stop", "fmu": model.fmu, "x_target_m": args.x_target,
                                     "v0": v0, "a_brake": args.a_brake, "a_max": a_max,
@@ -130,7 +131,8 @@ def run(args) -> int:
                         f"{stop_error(err, 2)}"
                         f"{'; unreachable within the limits' if unreachable else ''}; a_max "
                         f"{a_max:g} m/s², j_max {j_max:g} m/s³, control step {args.dt:g} s)",
-                   png, x_target=args.x_target, t_event=ctl.t_event, a_limits=(-a_max,))
+                   png, x_target=args.x_target, t_event=ctl.t_event, a_limits=(-a_max,),
+                   **where)
     else:
         v0 = 30.0 if args.v0 is None else args.v0
         a_max = 4.0 if args.a_max is None else args.a_max
@@ -145,6 +147,7 @@ def run(args) -> int:
             extra = start_values(args, model, ("vehicle.v0",))
             ctl, res = C.track_speed(model, profile, v0, args.kp, a_max, j_max, args.dt,
                                      args.t_end, extra)
+            where = C.geometry(model, extra)
             js = closed_loop_table(res, model, out / "controller_track.csv",
                                    {"mode": "track", "fmu": model.fmu, "v0": v0, "kp": args.kp,
                                     "a_max": a_max, "j_max": j_max, "dt_s": args.dt,
@@ -161,7 +164,7 @@ def run(args) -> int:
         if draw:
             C.plot(res, f"Speed profile tracking (feed-forward + P, kp {args.kp:g} 1/s; a_max "
                         f"{a_max:g} m/s², j_max {j_max:g} m/s³)", png, v_ref=profile,
-                   a_limits=(-a_max, a_max))
+                   a_limits=(-a_max, a_max), **where)
     print(f"vbi controller: wrote {js.with_suffix('.csv')}, {js}" + (f", {png}" if draw else ""))
     return 0
 

@@ -69,6 +69,7 @@ def run(args) -> int:
                                 "j_max": args.j_max, "macro_step_s": args.step,
                                 "rollback": not args.no_rollback,
                                 "rejected_steps": res["rejected"], "start_values": extra})
+        where = C.geometry(model, extra)
     finally:
         model.close()
     err = res["vehicle.x"][-1] - args.x_target
@@ -84,8 +85,12 @@ def run(args) -> int:
     written = [js.with_suffix(".csv"), js]
     if plots_wanted(args, "cosim"):
         written.append(out / "cosim_master.png")
+        retaken = "; ".join(f"step {t:g} → {t + h:g} s rejected, retaken to the braking event"
+                            for t, h, _ in res["rejected"])
         C.plot(res, f"Co-simulation: bridge FMU + pythonfmu controller FMU, macro step "
-                    f"{args.step:g} s (stop error {stop_error(err)})", written[-1],
-               x_target=args.x_target, t_event=t_ev, a_limits=(-args.a_max,))
+                    f"{args.step:g} s, rollback {'off' if args.no_rollback else 'on'} (stop "
+                    f"error {stop_error(err)})" + (f"\n{retaken}" if retaken else ""),
+               written[-1], x_target=args.x_target, t_event=t_ev, a_limits=(-args.a_max,),
+               **where)
     print("vbi cosim: wrote " + ", ".join(map(str, written)))
     return 0

@@ -53,8 +53,12 @@ def positive_int(text: str) -> int:
 
 
 def stop_error(err: float, digits: int = 3) -> str:
-    """A stop error in the unit that reads: mm below 1 m, m above."""
-    return f"{err * 1e3:+.{digits}f} mm" if abs(err) < 1.0 else f"{err:+.{digits}f} m"
+    """A stop error in the unit that reads: mm below 1 m, m above; one that rounds to 0 in
+    that unit has no sign (not '-0.000 mm')."""
+    value, unit = (err * 1e3, "mm") if abs(err) < 1.0 else (err, "m")
+    if round(value, digits) == 0.0:
+        return f"{0.0:.{digits}f} {unit}"
+    return f"{value:+.{digits}f} {unit}"
 
 
 def setting(text: str) -> tuple[str, object]:

@@ -122,6 +122,7 @@ def run(args) -> int:
         span = float(values["bridge.spanLength"])
         pier_x = {f"pier[{k}].V": (k - 1) * span for k in range(1, facts["piers"] + 1)}
         written += scenario_plots(res, sensors, scn.name, out,
-                                  facts["deck_acceleration_cutoff_Hz"], pier_x)
+                                  facts["deck_acceleration_cutoff_Hz"], pier_x,
+                                  span * int(values["bridge.nSpans"]))
     print("vbi simulate: wrote " + ", ".join(str(p) for p in written))
     return 0
