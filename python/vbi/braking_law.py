@@ -12,14 +12,17 @@ Stop at a target position, with a deceleration limit a_max and a jerk limit j_ma
   the current state, a_req = v^2 / (2 (x_target - x)), clipped to a_max; the command a0 moves
   towards -a_req at most at j_max (a0 is ramped over each control step: value + slope, the
   bridge FMU follows the ramp through fmi2SetRealInputDerivatives), so |da0/dt| <= j_max.
-* stopped (v = 0 while braking), a0 ramps back to 0 (the FMU keeps a vehicle at v = 0 stopped
-  while a0 <= 0), and the law is done: the ramp's end, a0 = 0 to round-off (1e-18 m/s2 above
-  it, say), sets the vehicle creeping at 1e-33 m/s, which is not a reason to brake again (at
-  the target that would ask for a_max, and a0 would chatter between 0 and -j_max h).
+* stopped (v = 0 while braking), the law is done: a0 ramps back to 0 (the FMU keeps a vehicle
+  at v = 0 stopped while a0 <= 0). The ramp ends at -AT_REST, and the next update sets a0 to
+  exactly 0: a ramp aimed at 0 itself ends 1e-18 m/s2 above it in the bridge FMU's arithmetic,
+  which sets the vehicle creeping at 1e-31 m/s; and a creeping vehicle is no reason to brake
+  again (at the target that asked for a_max, and a0 chattered between 0 and -j_max h).
 """
 from __future__ import annotations
 
 import math
+
+AT_REST = 1e-9  # m/s2: where the ramp of a0 back to 0 ends once stopped (then a0 = 0 exactly)
 
 
 def stopping_distance(v: float, a_brake: float, j_max: float) -> float:
@@ -68,12 +71,15 @@ class StopAtTarget:
             self.braking, self.t_event = True, t
         if self.braking and v == 0.0:
             self.stopped = True
+        if self.stopped and abs(self.a) <= 2.0 * AT_REST:  # the ramp back has ended
+            self.a, self.slope = 0.0, 0.0
+            return self.a, self.slope
         if self.braking and not self.stopped:
             d = self.x_target - x
             a_req = v * v / (2.0 * d) if d > 1e-9 else self.a_max
             target = -min(a_req, self.a_max)
-        else:
-            target = 0.0
+        else:  # stopped: back towards 0, ending a hair below it (see the module doc)
+            target = -AT_REST if self.stopped else 0.0
         self.slope = rate_limit(self.a, target, h_next, self.j_max)
         return self.a, self.slope
 
