@@ -123,3 +123,46 @@ fn a_build_file_with_the_default_guid_or_a_bad_key_is_refused() {
     assert!(format!("{log:?}").contains("unknown key wheels"), "{log:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Each slot's a0 takes its own input derivative (fmi2SetRealInputDerivatives): over a step
+/// the speed of slot 2's vehicle follows v0 + a0 h + slope h²/2 exactly (the averaged motion
+/// is integrated in closed form), while slot 1's, given no slope, follows v0 + a0 h; the
+/// slopes are reset after the step and survive a serialized FMU state.
+#[test]
+fn each_slot_takes_its_own_input_derivative() {
+    let dir = std::env::temp_dir().join(format!("vb_slot_slopes_{}", std::process::id()));
+    let layout = &shared(Build::with_slots(2, 4, 4)).unwrap();
+    let s = slot_fmu(&dir, "vehicles = 2\n").unwrap_or_else(|r| panic!("{r:?}"));
+    let name = std::ffi::CString::new("two_axle").unwrap();
+    // SAFETY: live instance, one-element arrays, the string outlives the call.
+    unsafe {
+        s.ok(fmi2SetupExperiment(
+            s.c, fmi2False, 0.0, 0.0, fmi2False, 0.0,
+        ));
+        s.ok(fmi2EnterInitializationMode(s.c));
+        let kind = vr(layout, "vehicle[2].kind");
+        s.ok(fmi2SetString(s.c, &kind, 1, &name.as_ptr()));
+    }
+    set(&s, vr(layout, "vehicle[2].x0"), -40.0);
+    s.ok(s.exit_init());
+    let (a0_1, a0_2, slope) = (-1.0, 0.5, 2.0);
+    set(&s, vr(layout, "vehicle[1].a0"), a0_1);
+    set(&s, vr(layout, "vehicle[2].a0"), a0_2);
+    let input = vr(layout, "vehicle[2].a0");
+    // SAFETY: one-element arrays.
+    s.ok(unsafe { fmi2SetRealInputDerivatives(s.c, &input, 1, &1, &slope) });
+    let h = 0.2;
+    s.ok(s.step(0.0, h));
+    let v1 = get(&s, vr(layout, "vehicle[1].v"));
+    let v2 = get(&s, vr(layout, "vehicle[2].v"));
+    assert!((v1 - (30.0 + a0_1 * h)).abs() < 1e-12, "v1 = {v1}");
+    assert!(
+        (v2 - (30.0 + a0_2 * h + slope * h * h / 2.0)).abs() < 1e-12,
+        "v2 = {v2}"
+    );
+    // The slope held for one step only.
+    s.ok(s.step(h, h));
+    let v2b = get(&s, vr(layout, "vehicle[2].v"));
+    assert!((v2b - (v2 + a0_2 * h)).abs() < 1e-12, "v2 after = {v2b}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -16,7 +16,9 @@
 //! Payload: phase code (u8, [`Phase::code`]); time, start time, last successful time, input slope (f64);
 //! stop time flag (u8) and value (f64); value count (u32) and the values (tag u8: 0 Real f64,
 //! 1 Integer i32, 2 Boolean u8, 3 String u32 length + UTF-8, 4 computed); physics flag (u8),
-//! then physics length (u64) and `State::encode` bytes.
+//! then physics length (u64) and `State::encode` bytes. A build with more than one vehicle slot
+//! then has the input slopes of slots 2 .. N: their count (u32, N − 1) and each (f64); the
+//! input slope above is slot 1's.
 use super::error::ModelError;
 use super::layout::{default_layout, Layout};
 use super::lifecycle::Phase;
@@ -45,8 +47,9 @@ pub struct Snapshot {
     pub stop_time: Option<f64>,
     /// Last successful communication point (s).
     pub last_successful_time: f64,
-    /// Input derivative d(a0)/dt set for the next step (m/s³).
-    pub a0_slope: f64,
+    /// Per vehicle slot (one for the default FMU), the input derivative d(a0)/dt set for the
+    /// next step (m/s³).
+    pub a0_slopes: Vec<f64>,
     /// The physics state, when the simulation exists.
     pub physics: Option<State>,
 }
@@ -77,7 +80,7 @@ impl Snapshot {
             self.time,
             self.start_time,
             self.last_successful_time,
-            self.a0_slope,
+            self.a0_slopes.first().copied().unwrap_or(0.0),
         ] {
             put_f64(&mut p, x);
         }
@@ -116,6 +119,12 @@ impl Snapshot {
                 p.extend_from_slice(&bytes);
             }
             None => p.push(0),
+        }
+        if self.a0_slopes.len() > 1 {
+            p.extend_from_slice(&((self.a0_slopes.len() - 1) as u32).to_le_bytes());
+            for x in &self.a0_slopes[1..] {
+                put_f64(&mut p, *x);
+            }
         }
         let mut out = Vec::with_capacity(HEADER_LEN + p.len());
         out.extend_from_slice(MAGIC);
@@ -275,6 +284,20 @@ impl<'a> Reader<'a> {
             }
             f => return Err(corrupt(format!("bad physics flag {f}"))),
         };
+        let mut a0_slopes = vec![a0_slope];
+        let slots = layout.build.slot_count();
+        if slots > 1 {
+            let more = self.u32()? as usize;
+            if more != slots - 1 {
+                return Err(corrupt(format!(
+                    "{more} further input slopes, this build has {} more slots",
+                    slots - 1
+                )));
+            }
+            for _ in 1..slots {
+                a0_slopes.push(self.f64()?);
+            }
+        }
         Ok(Snapshot {
             phase,
             values,
@@ -282,7 +305,7 @@ impl<'a> Reader<'a> {
             start_time,
             stop_time: has_stop.then_some(stop),
             last_successful_time,
-            a0_slope,
+            a0_slopes,
             physics,
         })
     }
@@ -300,7 +323,7 @@ mod tests {
             start_time: 0.0,
             stop_time: Some(5.5),
             last_successful_time: 0.25,
-            a0_slope: -1.5,
+            a0_slopes: vec![-1.5],
             physics: None,
         }
     }
@@ -314,12 +337,25 @@ mod tests {
         let layout = &shared(Build::with_slots(2, 3, 2)).unwrap();
         let s = Snapshot {
             values: Values::for_layout(layout),
+            a0_slopes: vec![-1.5, 2.5],
             ..snap()
         };
         let bytes = s.serialize(G);
         assert_eq!(Snapshot::deserialize_in(&bytes, G, layout).unwrap(), s);
         let msg = Snapshot::deserialize(&bytes, G).unwrap_err().to_string();
         assert!(msg.contains("variable table"), "{msg}");
+        // Each slot's input slope is its own; a count that is not the build's is refused.
+        let three = Snapshot {
+            a0_slopes: vec![-1.5, 2.5, 0.5],
+            ..s.clone()
+        };
+        let msg = Snapshot::deserialize_in(&three.serialize(G), G, layout)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("2 further input slopes, this build has 1 more"),
+            "{msg}"
+        );
     }
 
     #[test]

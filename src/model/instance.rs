@@ -62,7 +62,8 @@ pub struct Instance {
     start_time: f64,
     stop_time: Option<f64>,
     last_successful_time: f64,
-    a0_slope: f64,
+    /// Per slot, the a0 derivative set for the next step (reset to 0 after it).
+    a0_slopes: Vec<f64>,
     /// Debug-logging switches, set by the adapter.
     pub log: LogSettings,
     messages: Vec<Message>,
@@ -88,6 +89,7 @@ impl Instance {
         logging_on: bool,
         layout: Arc<Layout>,
     ) -> Instance {
+        let layout_slots = layout.build.slot_count();
         let mut inst = Instance {
             values: Values::for_layout(&layout),
             layout,
@@ -105,7 +107,7 @@ impl Instance {
             start_time: 0.0,
             stop_time: None,
             last_successful_time: 0.0,
-            a0_slope: 0.0,
+            a0_slopes: vec![0.0; layout_slots],
             log: LogSettings::new(logging_on),
             messages: Vec::new(),
         };
@@ -239,7 +241,7 @@ impl Instance {
         self.start_time = 0.0;
         self.stop_time = None;
         self.last_successful_time = 0.0;
-        self.a0_slope = 0.0;
+        self.a0_slopes.fill(0.0);
         self.phase = Phase::Instantiated;
         self.note(LogCategory::Events, Level::Ok, || {
             "reset to the instantiated state".into()
@@ -423,24 +425,20 @@ impl Instance {
     ) -> Result<(), ModelError> {
         let arg = |reason: String| ModelError::Argument { reason };
         let (_, row) = self.lookup(vr, VarType::Real)?;
-        if row.binding != Binding::SlotA0(0) {
-            let only = if row.causality == Causality::Input {
-                " with a derivative (only the first vehicle's a0 takes one)"
-            } else {
-                ""
-            };
-            return Err(arg(format!("{} is not a Real input{only}", row.name)));
-        }
+        let Binding::SlotA0(slot) = row.binding else {
+            return Err(arg(format!("{} is not a Real input", row.name)));
+        };
+        let name = &row.name;
         if order != 1 {
-            return Err(arg(format!("order {order} of a0: only order 1 is used (a0 is extrapolated linearly over the step)")));
+            return Err(arg(format!("order {order} of {name}: only order 1 is used ({name} is extrapolated linearly over the step)")));
         }
         if !value.is_finite() {
             return Err(ModelError::NotFinite {
-                name: "der(a0)".into(),
+                name: format!("der({name})"),
                 value,
             });
         }
-        self.a0_slope = value;
+        self.a0_slopes[slot] = value;
         Ok(())
     }
 
@@ -506,14 +504,18 @@ impl Instance {
             }
         }
         let plan = self.plan.as_ref().ok_or(ModelError::NoSimulation)?;
-        let first = self.vehicle_of.first().copied().flatten();
         for (k, input) in self.inputs.iter_mut().enumerate() {
             *input = AccelerationInput {
                 a0: plan.a0_of(k, &self.values),
-                slope: if first == Some(k) { self.a0_slope } else { 0.0 },
+                slope: 0.0,
             };
         }
-        self.a0_slope = 0.0;
+        for (slot, vehicle) in self.vehicle_of.iter().enumerate() {
+            if let Some(v) = *vehicle {
+                self.inputs[v].slope = self.a0_slopes[slot];
+            }
+        }
+        self.a0_slopes.fill(0.0);
         if h >= TIME_TOLERANCE * dt {
             let sim = self.sim.as_mut().ok_or(ModelError::NoSimulation)?;
             sim.step(h, &self.inputs)?;
@@ -546,7 +548,7 @@ impl Instance {
             start_time: self.start_time,
             stop_time: self.stop_time,
             last_successful_time: self.last_successful_time,
-            a0_slope: self.a0_slope,
+            a0_slopes: self.a0_slopes.clone(),
             physics: self.sim.as_ref().map(|s| s.state().clone()),
         }
     }
@@ -559,7 +561,7 @@ impl Instance {
         out.start_time = self.start_time;
         out.stop_time = self.stop_time;
         out.last_successful_time = self.last_successful_time;
-        out.a0_slope = self.a0_slope;
+        out.a0_slopes.clone_from(&self.a0_slopes);
         match (out.physics.as_mut(), self.sim.as_ref()) {
             (Some(state), Some(sim)) => state.clone_from(sim.state()),
             (_, sim) => out.physics = sim.map(|s| s.state().clone()),
@@ -601,7 +603,7 @@ impl Instance {
         self.start_time = snap.start_time;
         self.stop_time = snap.stop_time;
         self.last_successful_time = snap.last_successful_time;
-        self.a0_slope = snap.a0_slope;
+        self.a0_slopes.clone_from(&snap.a0_slopes);
         Ok(())
     }
 }
