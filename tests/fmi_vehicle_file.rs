@@ -114,6 +114,8 @@ fn a_moving_force_vehicle_from_a_file_carries_its_loads() {
         on_deck |= s.real("sensor[1].w") < -1e-4;
     }
     assert!(on_deck, "the loads bent the deck");
+    assert_eq!(s.real("vehicle[2].length"), 4.5, "the last axle's d");
+    assert_eq!(s.real("vehicle[1].length"), 0.0, "an empty slot");
     // 1 s at 20 m/s, then 1 s braking at 3 m/s2: x = -5 + 20 + 20 - 1.5.
     let x = s.real("vehicle[2].x");
     assert!((x - 33.5).abs() < 1e-9, "x = {x}");
@@ -147,6 +149,7 @@ fn the_ave_s103_from_a_file_stands_on_its_static_axle_loads() {
             j + 1
         );
     }
+    assert_eq!(s.real("vehicle[1].length"), model.length());
     let total: f64 = loads.iter().sum();
     assert!(
         (total / 9.81 - 482.8e3).abs() < 0.1e3,

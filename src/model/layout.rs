@@ -80,6 +80,8 @@ pub enum MotionQ {
     V,
     /// Effective averaged acceleration (a0, or 0 while stopped with a0 <= 0).
     A,
+    /// Distance from the first to the last axle (constant).
+    Length,
 }
 
 /// A quantity of the deck at a sensor.
@@ -1022,6 +1024,13 @@ fn slot_outputs(rows: &mut Vec<Row>, k: usize, axles: usize) {
             motion(MotionQ::A),
         )
     });
+    rows.push(Draft::output(format!("vehicle[{n}].length"), "m").with(
+        format!(
+            "Distance from the first to the last axle of slot {n}'s vehicle (its rear axle is at \
+             vehicle[{n}].x - vehicle[{n}].length; constant over the run){empty}"
+        ),
+        motion(MotionQ::Length),
+    ));
     rows.push(Draft::output(format!("vehicle[{n}].body.w"), "m").with(
         format!("Vertical displacement of the first car's body of slot {n}'s vehicle (up){empty}"),
         channel("body.w".into()),
@@ -1300,7 +1309,7 @@ mod tests {
             + 5
             + ROAD_ROWS.len()
             + 2
-            + 2 * (5 + 2 * 4)
+            + 2 * (6 + 2 * 4)
             + 5 * 4
             + 3 * 3;
         assert_eq!(layout.rows.len(), expected);

@@ -160,6 +160,7 @@ impl OutputPlan {
                     MotionQ::X => m.d,
                     MotionQ::V => m.v,
                     MotionQ::A => effective_acceleration(m.v, self.a0_of(slot, values)),
+                    MotionQ::Length => sim.vehicle(slot).model().length(),
                 }
             }
             Reader::Channel {
