@@ -1,7 +1,8 @@
 //! The FMU's warning about contact forces the penalty contact cannot stand for: silent on the
-//! paper's examples on their smooth road (their contact forces stay within 0 .. 3 x static:
-//! docs/validation.md), and naming the time, the output and the value on the rough road of the
-//! docs' example (`road.Gd = 1e-6`), where the contact force goes tensile.
+//! paper's fastest case on its smooth road (example 2, case 3 at 40 m/s: raw contact forces
+//! -46 .. 216 kN around the static 98.1 kN, 20 ms averages within 0 .. 3 x static), and naming
+//! the time, the output and the value on the rough road of the docs' example
+//! (`road.Gd = 1e-6`: raw -16.2 .. 16.3 MN, tensile in 47 % of the 1 ms samples).
 mod fmi_support;
 
 use fmi_support::{guid, Fmu};
@@ -43,21 +44,17 @@ fn smooth_road_no_warning() {
 }
 
 #[test]
-fn rough_road_tensile_contact_is_warned_once_per_wheel() {
+fn rough_road_contact_is_warned_once_per_wheel_and_kind() {
     let w = warnings_of_example_2(1e-6);
-    let tensile: Vec<&String> = w
-        .iter()
-        .filter(|m| m.contains(", tensile (static"))
-        .collect();
-    assert!(!tensile.is_empty(), "{w:#?}");
+    let has = |what: &str| w.iter().any(|m| m.contains(what));
+    // The raw force swings by ~16 MN around its static 98.1 kN (the ~1 kHz wheel ringing on
+    // the rough road), and its 20 ms average goes tensile.
+    assert!(has("kN in a substep"), "{w:#?}");
+    assert!(has(", tensile (static 98.1000 kN)"), "{w:#?}");
     for m in &w {
-        assert!(
-            m.starts_with("t = ") && m.contains("averaged over the last 2"),
-            "{m}"
-        );
+        assert!(m.starts_with("t = "), "{m}");
         assert!(m.contains("contact.R1") || m.contains("contact.R2"), "{m}");
     }
-    // Once per wheel and kind of excess: at most 2 wheels x 2 kinds.
-    assert!(w.len() <= 4, "{w:#?}");
-    eprintln!("{w:#?}");
+    // Once per wheel and kind of excess: at most 2 wheels x 3 kinds.
+    assert!(w.len() <= 6, "{w:#?}");
 }

@@ -77,28 +77,47 @@ CONTACT_MULTIPLE = 3.0  # a tyre's dynamic load stays well below 3 times its sta
 
 def contact_warnings(t, forces: dict, static: dict) -> list[str]:
     """Warnings for contact forces the penalty contact cannot stand for (docs/model.md,
-    "What the penalty contact can and cannot represent"): tensile (the wheel would have left
-    the road), or beyond CONTACT_MULTIPLE times the static axle load. Judged on the forces as
-    the tools show them (the 20 ms average, which removes the ~1 kHz wheel ringing of the deck-
-    end crossings), the raw range beside. `forces`: name -> samples, `static`: name -> N."""
+    "What the penalty contact can and cannot represent"), by the FMU's own two rules:
+    - the 20 ms centred average tensile (the wheel would have left the road) or beyond
+      CONTACT_MULTIPLE times the static axle load, judged where the window is whole (the
+      first and last 10 ms of a run are not: an average cut short there is a raw sample);
+    - a raw sample farther than CONTACT_MULTIPLE times the static load from it (the wheels'
+      ~1 kHz ringing on a rough road: a pull or a load no tyre or wheel exerts). The ringing
+      after the deck-end crossings of the paper's cases stays within 1.5 times.
+    `forces`: name -> samples, `static`: name -> N."""
     import numpy as np
 
+    from .signals import FILTER
+
+    t = np.asarray(t, float)
+    whole = (t - t[0] >= FILTER / 2 * (1 - 1e-9)) & (t[-1] - t >= FILTER / 2 * (1 - 1e-9))
     out = []
     for name, raw in forces.items():
         raw = np.asarray(raw, float)
-        y, how = filtered(t, raw)
         r0 = static[name]
-        bad = (y < 0) | (y > CONTACT_MULTIPLE * r0)
-        if not np.any(bad):
-            continue
-        first = int(np.argmax(bad))
-        worst = int(np.argmax(np.abs(y - r0)))
-        out.append(f"{name} ({how}) is {y[first] / 1e3:.4g} kN at t = {t[first]:.4f} s, "
-                   f"out of 0 .. {CONTACT_MULTIPLE:g} x static ({r0 / 1e3:.4g} kN) in "
-                   f"{int(bad.sum())} of {bad.size} samples, extreme {y[worst] / 1e3:.4g} kN "
-                   f"at t = {t[worst]:.4f} s (raw samples {raw.min() / 1e3:.4g} .. "
-                   f"{raw.max() / 1e3:.4g} kN): the penalty contact cannot represent this (the "
-                   "wheel would leave the road), such results are not physical")
+        y, how = filtered(t, raw)
+        judged = whole if how.startswith(f"{FILTER * 1e3:g} ms") else np.ones_like(whole)
+        bad = judged & ((y < 0) | (y > CONTACT_MULTIPLE * r0))
+        if np.any(bad):
+            first = int(np.argmax(bad))
+            worst = int(np.argmax(np.where(judged, np.abs(y - r0), -np.inf)))
+            out.append(f"{name} ({how}) is {y[first] / 1e3:.4g} kN at t = {t[first]:.4f} s, "
+                       f"out of 0 .. {CONTACT_MULTIPLE:g} x static ({r0 / 1e3:.4g} kN) in "
+                       f"{int(bad.sum())} of {int(judged.sum())} samples, extreme "
+                       f"{y[worst] / 1e3:.4g} kN at t = {t[worst]:.4f} s (raw samples "
+                       f"{raw.min() / 1e3:.4g} .. {raw.max() / 1e3:.4g} kN): the penalty "
+                       "contact cannot represent this (the wheel would leave the road), such "
+                       "results are not physical")
+        away = np.abs(raw - r0) > CONTACT_MULTIPLE * r0
+        if r0 > 0 and np.any(away):
+            first = int(np.argmax(away))
+            out.append(f"{name} (raw samples) is {raw[first] / 1e3:.4g} kN at t = "
+                       f"{t[first]:.4f} s, more than {CONTACT_MULTIPLE:g} x its static "
+                       f"{r0 / 1e3:.4g} kN away from it, in {int(away.sum())} of {away.size} "
+                       f"samples (range {raw.min() / 1e3:.4g} .. {raw.max() / 1e3:.4g} kN, "
+                       f"{100 * np.mean(raw < 0):.0f} % tensile): the wheel rings on the stiff "
+                       "penalty contact (about 1 kHz) with forces no tyre or wheel carries or "
+                       "pulls; such results are not physical")
     return out
 
 

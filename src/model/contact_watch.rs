@@ -10,9 +10,15 @@
 //! anything for the deck. After each step the average over the last [`WINDOW`] (or the step,
 //! if longer; from the first [`WINDOW`] of the run on) comes from the simulation's contact impulses; the first time a wheel's goes
 //! below 0 or above [`STATIC_MULTIPLE`] times its static load, a warning names the time, the
-//! output and the value. Each wheel warns once per kind of excess per simulation, so a
-//! master's log stays readable.
+//! output and the value. The raw force of every substep is judged too, by its distance from
+//! the static load: farther than [`STATIC_MULTIPLE`] times the static load (a dynamic
+//! increment no tyre or wheel carries, and a pull that no wheel exerts) is warned about
+//! whatever the average; the crossing ringing of the paper's cases stays within 1.5 times
+//! (example 2, case 3: -46 .. 216 kN around 98.1 kN), a rough road goes far beyond
+//! (`road.Gd = 1e-6`: -16.2 .. 16.3 MN). Each wheel warns once per kind of excess per
+//! simulation, so a master's log stays readable.
 use super::layout::Layout;
+use vbi_physics::coupled::ForceExtremes;
 use vbi_physics::vehicle::Direction;
 use vbi_physics::Simulation;
 
@@ -31,7 +37,8 @@ const SLOTS: usize = 20;
 /// Which warnings each vertical contact has given, and the outputs that name them.
 #[derive(Debug, Clone, Default)]
 pub struct ContactWatch {
-    /// Per contact: bit 0 tensile warned, bit 1 overload warned.
+    /// Per contact: bit 0 tensile average warned, bit 1 overload average warned, bit 2 raw
+    /// excursion warned.
     warned: Vec<u8>,
     /// Per contact: the output of its force (`contact.R1`, `vehicle[2].axle[3].R`); empty
     /// for the longitudinal contacts.
@@ -99,7 +106,7 @@ impl ContactWatch {
     }
 
     /// The warnings of the step just taken by `sim`.
-    pub fn check(&mut self, sim: &Simulation) -> Vec<String> {
+    pub fn check(&mut self, sim: &mut Simulation) -> Vec<String> {
         let mut out = Vec::new();
         if self.len == 0 || self.names.len() != sim.contacts().len() {
             return out;
@@ -125,10 +132,45 @@ impl ContactWatch {
                 self.judge(c, spec.static_force, mean, at, span, &mut out);
             }
         }
+        for (c, (spec, e)) in sim
+            .contacts()
+            .iter()
+            .zip(sim.contact_extremes())
+            .enumerate()
+        {
+            if spec.direction == Direction::Vertical {
+                self.judge_raw(c, spec.static_force, e, &mut out);
+            }
+        }
+        sim.clear_contact_extremes();
         if now - self.times[newest] >= WINDOW / SLOTS as f64 {
             self.push(sim);
         }
         out
+    }
+
+    fn judge_raw(&mut self, c: usize, load: f64, e: &ForceExtremes, out: &mut Vec<String>) {
+        if load <= 0.0 || self.warned[c] & 4 != 0 {
+            return;
+        }
+        let (force, at) = if load - e.min > e.max - load {
+            (e.min, e.at_min)
+        } else {
+            (e.max, e.at_max)
+        };
+        let away = (force - load).abs() / load;
+        if away > STATIC_MULTIPLE {
+            self.warned[c] |= 4;
+            out.push(format!(
+                "t = {at:.4} s: {} = {:.4} kN in a substep, {away:.1} times its static {:.4} kN \
+                 away from it (more than {STATIC_MULTIPLE}): the wheel rings on the stiff \
+                 penalty contact (about 1 kHz) with forces no tyre or wheel carries or pulls; \
+                 results from here on are not physical",
+                self.names[c],
+                force / 1e3,
+                load / 1e3
+            ));
+        }
     }
 
     fn judge(&mut self, c: usize, load: f64, mean: f64, at: f64, span: f64, out: &mut Vec<String>) {

@@ -5,6 +5,7 @@ fmpy.simulate_fmu. The vbi package is imported as installed (pip install -e ., w
 scripts/setup_venv.sh does)."""
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -21,7 +22,10 @@ OUTPUT_INTERVAL = 1e-3
 
 @pytest.fixture(scope="session")
 def fmu_path(tmp_path_factory) -> Path:
-    """Builds the FMU once per session (cargo build + packing) into a temporary folder."""
+    """Builds the FMU once per session (cargo build + packing) into a temporary folder; with
+    VBI_TEST_FMU set, that FMU instead (for running a few tests while developing)."""
+    if os.environ.get("VBI_TEST_FMU"):
+        return Path(os.environ["VBI_TEST_FMU"]).resolve()
     out = tmp_path_factory.mktemp("fmu") / "VehicleBridge.fmu"
     subprocess.run([sys.executable, str(ROOT / "scripts" / "build_fmu.py"), "--out", str(out)],
                    cwd=ROOT, check=True)

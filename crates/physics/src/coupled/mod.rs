@@ -117,6 +117,8 @@ pub struct Simulation {
     counters: Counters,
     /// Per contact, the integral of its force over time since the build (N·s).
     impulses: Vec<f64>,
+    /// Per contact, the extremes of its force since they were last cleared.
+    extremes: Vec<ForceExtremes>,
 }
 
 /// Relative tolerance under which a substep counts as equal to dt.
@@ -234,8 +236,10 @@ impl Simulation {
         let mut masses = crossing::MassInverses::new(&bridge, &vehicles)?;
         initial.bridge.a = initial_bridge_acceleration(&mesh, &contacts, &initial, &mut masses);
         let impulses = vec![0.0; contacts.len()];
+        let extremes = vec![ForceExtremes::CLEARED; contacts.len()];
         Ok(Simulation {
             impulses,
+            extremes,
             config,
             mesh,
             bridge,
@@ -468,8 +472,14 @@ impl Simulation {
             .map_err(|_| PhysicsError::NonFinite { time })?;
         self.state.steps += 1;
         self.counters.steps += 1;
-        for (i, c) in self.impulses.iter_mut().zip(&self.state.contacts) {
+        for ((i, e), c) in self
+            .impulses
+            .iter_mut()
+            .zip(self.extremes.iter_mut())
+            .zip(&self.state.contacts)
+        {
             *i += 0.5 * sub * c.force;
+            e.record(c.force, time);
         }
         Ok(())
     }
@@ -481,6 +491,49 @@ impl Simulation {
     /// averaged over it, whatever the substeps: what a check of the contact forces reads.
     pub fn contact_impulses(&self) -> &[f64] {
         &self.impulses
+    }
+
+    /// Per contact (as [`Simulation::contact_impulses`]), the least and greatest force at the
+    /// end of any substep since [`Simulation::clear_contact_extremes`] (or the build).
+    pub fn contact_extremes(&self) -> &[ForceExtremes] {
+        &self.extremes
+    }
+
+    /// Starts the contact force extremes afresh.
+    pub fn clear_contact_extremes(&mut self) {
+        self.extremes.fill(ForceExtremes::CLEARED);
+    }
+}
+
+/// The least and greatest value of a contact force over some substeps, with their times.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceExtremes {
+    /// The least force (N); +inf when no substep was recorded.
+    pub min: f64,
+    /// When it was reached (s).
+    pub at_min: f64,
+    /// The greatest force (N); -inf when no substep was recorded.
+    pub max: f64,
+    /// When it was reached (s).
+    pub at_max: f64,
+}
+
+impl ForceExtremes {
+    /// No substep recorded yet.
+    pub const CLEARED: ForceExtremes = ForceExtremes {
+        min: f64::INFINITY,
+        at_min: 0.0,
+        max: f64::NEG_INFINITY,
+        at_max: 0.0,
+    };
+
+    fn record(&mut self, force: f64, time: f64) {
+        if force < self.min {
+            (self.min, self.at_min) = (force, time);
+        }
+        if force > self.max {
+            (self.max, self.at_max) = (force, time);
+        }
     }
 }
 
