@@ -195,6 +195,12 @@ class Slave:
         self._call(self.fmu.doStep, currentCommunicationPoint=self.t, communicationStepSize=h)
         self.t += h
 
+    def step_from(self, t: float, h: float, a0: float) -> None:
+        """One communication step with a master's own pair (t, h), for replaying another
+        master's call sequence, in which t + h need not equal the next t to the last bit."""
+        self.t = t
+        self.step(h, a0)
+
     def step_to(self, t_next: float, a0: float, slope: float | None = None) -> None:
         """One communication step from self.t to exactly t_next (a grid point k * interval
         stays k * interval, not a sum of step sizes)."""

@@ -217,8 +217,7 @@ def replay(model_description, unzipdir, start_values: dict, a0_of, points, steps
         vrs = [inst.vr[n] for n in outputs]
         rows = []
         for t, h in zip(points, steps):
-            inst.t = t
-            inst.step(h, a0_of(t))
+            inst.step_from(t, h, a0_of(t))
             rows.append(inst.fmu.getReal(vrs))
     return np.asarray(rows, dtype=np.float64)
 

@@ -195,5 +195,5 @@ def _run(args) -> int:
         at = "".join(f", {n} = {r[n]:g}" for n in varied)
         print(f"  DAF_{ch}: {np.nanmin(v):.3f} .. {np.nanmax(v):.3f} (max at v0 = {r['v0']:g}, "
               f"decel = {r['decel']:g}, x_brake = {r['x_brake']:g}, seed = {r['seed']}{at})")
-    print(f"vbi sweep: wrote {out / 'sweep.csv'}, {js}, " + ", ".join(str(p) for p in pngs))
+    print("vbi sweep: wrote " + ", ".join(str(p) for p in [out / "sweep.csv", js, *pngs]))
     return 0
