@@ -195,6 +195,15 @@ class Slave:
         self._call(self.fmu.doStep, currentCommunicationPoint=self.t, communicationStepSize=h)
         self.t += h
 
+    def step_inputs_to(self, t_next: float, inputs: dict) -> None:
+        """One communication step from self.t to exactly t_next with the inputs by name held
+        (an FMU with vehicle slots: vehicle[k].a0 each)."""
+        for name, value in inputs.items():
+            self._call(self.fmu.setReal, [self.vr[name]], [float(value)])
+        self._call(self.fmu.doStep, currentCommunicationPoint=self.t,
+                   communicationStepSize=t_next - self.t)
+        self.t = t_next
+
     def step_from(self, t: float, h: float, a0: float) -> None:
         """One communication step with a master's own pair (t, h), for replaying another
         master's call sequence, in which t + h need not equal the next t to the last bit."""

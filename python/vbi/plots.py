@@ -28,12 +28,22 @@ CLEAR = "vbi-legend-clear"  # gid of a legend that finish() keeps off the curves
 def event_label(message: str) -> str:
     """A short name of a runner event for the plot ('a0 → 0 m/s²', 'rear axle leaves deck',
     'at rest, x = 80 m', ...); a message without a known form is cut at a word."""
+    m = re.match(r"vehicle (\d+): (.*)", message)
+    if m:  # an event of one vehicle of a traffic run
+        return f"{m.group(1)}: {event_label(m.group(2))}"
     m = re.search(r"now a0 = (\S+)", message)
     if m:
         return f"a0 → {m.group(1)} m/s²"
     if message.startswith("rear axle"):
         return "rear axle leaves deck"
     m = re.match(r"vehicle at rest for good at x = (\S+) m", message)
+    if m:
+        return f"at rest, x = {m.group(1)} m"
+    if message.startswith("every vehicle has left"):
+        return "all done"
+    if message.startswith("its last axle leaves"):
+        return "off deck"
+    m = re.match(r"at rest for good at x = (\S+) m", message)
     if m:
         return f"at rest, x = {m.group(1)} m"
     m = re.match(r"(max_time = \S+ s) reached", message)
@@ -311,3 +321,51 @@ def case_figure(result, case, sensors: dict[str, float]):
                  f"{case.deck_length:g} m deck", fontsize=13)
     finish(fig, rect=(0, 0, 1, 0.97))
     return fig
+
+
+def traffic_figure(res, name: str, deck: float, span: float | None = None):
+    """A traffic run (vbi.scenario.traffic): each vehicle's speed and a0, its position with the
+    deck's ends, and every pier's base shear (20 ms average) with their sum and its envelope."""
+    t = res["time"]
+    n = sum(1 for c in res.names if re.fullmatch(r"vehicle\[\d+\]\.a0", c))
+    piers = sorted((c for c in res.names if re.fullmatch(r"pier\[\d+\]\.V", c)),
+                   key=lambda c: int(c[5:c.index("]")]))
+    fig, (av, ax, ap) = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
+    for k in range(1, n + 1):
+        line, = av.plot(t, res[f"vehicle[{k}].v"], lw=1.2, label=f"vehicle {k}")
+        av.plot(t, res[f"vehicle[{k}].a0"], lw=0.8, ls=":", color=line.get_color())
+        ax.plot(t, res[f"vehicle[{k}].x"], lw=1.2, color=line.get_color(),
+                label=f"vehicle {k} first axle")
+        ax.plot(t, res[f"vehicle[{k}].x"] - res[f"vehicle[{k}].length"], lw=0.8, ls="--",
+                color=line.get_color(), label=f"vehicle {k} last axle")
+    av.set(title="Speeds (solid, m/s) and a0 (dotted, m/s²)", ylabel="v (m/s), a0 (m/s²)")
+    ax.axhline(0.0, color="0.3", lw=0.8)
+    ax.axhline(deck, color="0.3", lw=0.8)
+    ax.set(title=f"Positions (deck from x = 0 to {deck:g} m)", ylabel="x (m)")
+    total = np.zeros_like(t)
+    for c in piers:
+        y, how = filtered(t, res[c])
+        total = total + y
+        k = int(c[5:c.index("]")])
+        ap.plot(t, y / 1e3, lw=0.9,
+                label=c if span is None else f"{c} (x = {(k - 1) * span:g} m)")
+    if piers:
+        ap.plot(t, total / 1e3, lw=1.6, color="k", label="sum")
+        ap.set_title(f"Pier base shears ({how}); sum {total.min() / 1e3:.4g} .. "
+                     f"{total.max() / 1e3:.4g} kN")
+    ap.set(xlabel="t (s)", ylabel="V (kN)")
+    for a in (av, ax, ap):
+        legend_outside(a, fontsize=8)
+    mark_events([av, ax, ap], res.events)
+    fig.suptitle(f"{name}: {n} vehicles")
+    finish(fig)
+    return fig
+
+
+def traffic_plot(res, name: str, out: Path, deck: float, span: float | None = None) -> Path:
+    """traffic_figure written to <out>/<name>_traffic.png."""
+    fig = traffic_figure(res, name, deck, span)
+    path = out / f"{name}_traffic.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

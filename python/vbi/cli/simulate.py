@@ -82,6 +82,8 @@ def run(args) -> int:
         fmu = fmu_path(args.fmu) if (args.fmu is not None or scn.fmu is None) else scn.fmu
     if not Path(fmu).is_file():
         raise UserError(f"{path}: fmu = {str(fmu)!r} not found")
+    if isinstance(scn, scn_mod.traffic.TrafficScenario):
+        return run_traffic(args, path, scn, fmu, out)
     model = Model(fmu)
     if guid is not None and model.md.guid != guid:
         warn("simulate", f"{fmu} is not the FMU of the recorded run (GUID {model.md.guid}, "
@@ -124,5 +126,56 @@ def run(args) -> int:
         written += scenario_plots(res, sensors, scn.name, out,
                                   facts["deck_acceleration_cutoff_Hz"], pier_x,
                                   span * int(values["bridge.nSpans"]))
+    print("vbi simulate: wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
+def run_traffic(args, path: Path, scn, fmu: Path, out: Path) -> int:
+    """vbi simulate of a traffic scenario ([[vehicle]] tables): the run, its events, each
+    vehicle's end state, the pier base force envelopes, the CSV, JSON and figure."""
+    from ..fmu import FMUError, Model
+    from ..scenario import traffic
+
+    model = Model(fmu)
+    try:
+        t0 = time.perf_counter()
+        try:
+            res = traffic.run(scn, model, progress=not args.quiet and sys.stderr.isatty())
+        except FMUError as e:
+            e.context = str(path)
+            raise
+        wall = time.perf_counter() - t0
+        values = {n: res.parameters.get(n, model.start(n)) for n in model.parameters}
+        guid = model.md.guid
+    finally:
+        model.close()
+    n = len(scn.vehicles)
+    envelope = {q: traffic.pier_envelope(res, q) for q in ("V", "M", "N")}
+    csv_path = out / f"{scn.name}.csv"
+    settings = {"scenario": str(path.resolve()), "fmu": str(Path(fmu).resolve()),
+                "fmu_guid": guid, "parameters": res.parameters,
+                "output_interval_s": scn.interval, "vehicles": n,
+                "pier_envelopes": {q: [{"name": e[0], "min": e[1], "max": e[2]} for e in rows]
+                                   for q, rows in envelope.items()},
+                "warnings": res.warnings}
+    js = res.write_csv(csv_path, settings)
+    print(f"vbi simulate: {scn.name}: {n} vehicles, {len(res.data)} rows, t = 0 .. "
+          f"{res['time'][-1]:.6f} s in {wall:.2f} s wall")
+    for te, msg in res.events:
+        print(f"  event t = {te:.6f} s: {msg}")
+    for k in range(1, n + 1):
+        print(f"  vehicle {k} ({values.get(f'vehicle[{k}].kind')}"
+              + (f", {values[f'vehicle[{k}].file']}" if values.get(f"vehicle[{k}].file") else "")
+              + f"): x = {res[f'vehicle[{k}].x'][-1]:.6g} m, v = "
+                f"{res[f'vehicle[{k}].v'][-1]:.6g} m/s at the end")
+    unit = {"V": "kN", "M": "kN·m", "N": "kN"}
+    for q, rows in envelope.items():
+        for name, lo, hi in rows:
+            print(f"  {name:>14}: {lo / 1e3:12.5g} .. {hi / 1e3:12.5g} {unit[q]} (raw samples)")
+    written = [csv_path, js]
+    if plots_wanted(args, "simulate"):
+        from ..plots import traffic_plot
+        deck = float(values["bridge.nSpans"]) * float(values["bridge.spanLength"])
+        written.append(traffic_plot(res, scn.name, out, deck, float(values["bridge.spanLength"])))
     print("vbi simulate: wrote " + ", ".join(str(p) for p in written))
     return 0

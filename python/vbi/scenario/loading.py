@@ -156,6 +156,10 @@ def load(path: str | Path) -> Scenario:
             d = tomllib.load(f)
     except tomllib.TOMLDecodeError as e:
         raise UserError(f"{path}: not valid TOML: {e}") from None
+    from . import traffic
+
+    if traffic.is_traffic(d):  # [[vehicle]] tables: several vehicles, an FMU with slots
+        return traffic.from_dict(d, path)
     return from_dict(d, path)
 
 
