@@ -28,7 +28,8 @@ pub struct Build {
 pub enum BuildError {
     /// A count out of its range.
     Count {
-        /// Which count (`slots`, `sensors`, `piers`, `axles`).
+        /// Which count, by the name of its option and `build.toml` key (`vehicles`, `sensors`,
+        /// `piers`, `axles`).
         what: &'static str,
         /// The value given.
         value: usize,
@@ -116,7 +117,7 @@ impl Build {
             }
         };
         if let Some(n) = self.slots {
-            range("slots", n, 1)?;
+            range("vehicles", n, 1)?;
             range("axles", self.axles, 1)?;
         } else if self.axles != 2 {
             return Err(BuildError::Count {
@@ -268,6 +269,11 @@ mod tests {
         for bad in ["--vehicles", "--vehicles two", "--vehicles 0", "--axles 3"] {
             assert!(Build::from_args(&args(bad)).is_err(), "{bad}");
         }
+        // A refused count is named as the user wrote it (option and build.toml key).
+        let msg = Build::from_args(&args("--vehicles 0")).unwrap_err();
+        assert!(msg.contains("vehicles = 0"), "{msg}");
+        let msg = Build::from_toml("vehicles = 0").unwrap_err();
+        assert!(msg.contains("vehicles = 0"), "{msg}");
     }
 
     #[test]
