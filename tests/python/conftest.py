@@ -1,8 +1,8 @@
-"""Session fixtures: the FMU built once by scripts/build_fmu.py, its model description, one
-extracted copy (so several instances share one loaded library) as a vbi.fmu.Model, and a cache
-of the paper's validation cases (vbi.cases, read from scenarios/*.toml) simulated with
-fmpy.simulate_fmu. The vbi package is imported as installed (pip install -e ., which
-scripts/setup_venv.sh does)."""
+"""Session fixtures: the FMU built once by scripts/build_fmu.py (and a slot build of it), its
+model description, one extracted copy (so several instances share one loaded library) as a
+vbi.fmu.Model, and a cache of the paper's validation cases (vbi.cases, read from
+scenarios/*.toml) simulated with fmpy.simulate_fmu. The vbi package is imported as installed
+(pip install -e ., which scripts/setup_venv.sh does)."""
 from __future__ import annotations
 
 import subprocess
@@ -25,6 +25,23 @@ def fmu_path(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("fmu") / "VehicleBridge.fmu"
     subprocess.run([sys.executable, str(ROOT / "scripts" / "build_fmu.py"), "--out", str(out)],
                    cwd=ROOT, check=True)
+    assert out.is_file()
+    return out
+
+
+# The slot build the session packs (tests/python/test_slot_fmu.py): 3 vehicle slots, 5 sensors,
+# the default 8 axles per slot and 4 piers.
+SLOT_BUILD = ["--vehicles", "3", "--sensors", "5"]
+
+
+@pytest.fixture(scope="session")
+def slot_fmu_path(fmu_path, tmp_path_factory) -> Path:
+    """A slot build packed once per session with the linux64 library that `fmu_path` built.
+    cargo runs (build_fmu.py without --no-cargo), but only to build gen_model_description if it
+    is not there yet: the library is up to date by then, so its build is a no-op."""
+    out = tmp_path_factory.mktemp("slot_fmu") / "VehicleBridge-3v5s.fmu"
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "build_fmu.py"), *SLOT_BUILD,
+                    "--platforms", "linux64", "--out", str(out)], cwd=ROOT, check=True)
     assert out.is_file()
     return out
 
