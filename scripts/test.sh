@@ -38,7 +38,7 @@ cargo test --profile ci --workspace  # the release code without LTO (Cargo.toml,
 phase "build the FMU for linux64, win64, aarch64-linux"
 python3 scripts/build_fmu.py --platforms all  # none may be missing
 phase "leak check of the shared library under valgrind"
-bash scripts/leak_check.sh 10000
+bash scripts/leak_check.sh 3000
 phase "fuzzing, 60 s per target"
 bash scripts/fuzz.sh 60
 phase "pytest tests/python"

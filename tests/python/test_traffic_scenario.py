@@ -4,11 +4,6 @@ against the closed form of its averaged motion, and one vehicle in slot 1 agains
 single-vehicle runner on the default FMU (the same equations: agreement to rounding)."""
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -16,19 +11,6 @@ from conftest import ROOT
 from vbi import scenario as scn_mod
 from vbi.cli import main as vbi
 from vbi.fmu import Model
-
-@pytest.fixture(scope="module")
-def slot_fmu_path(fmu_path, tmp_path_factory) -> Path:
-    """An FMU with 3 vehicle slots and 4 sensors, packed from the library the session's
-    fmu_path fixture built (VBI_TEST_SLOT_FMU: that FMU instead, while developing)."""
-    if os.environ.get("VBI_TEST_SLOT_FMU"):
-        return Path(os.environ["VBI_TEST_SLOT_FMU"]).resolve()
-    out = tmp_path_factory.mktemp("slots") / "VehicleBridge-3v4s.fmu"
-    subprocess.run([sys.executable, str(ROOT / "scripts" / "build_fmu.py"), "--vehicles", "3",
-                    "--sensors", "4", "--no-cargo", "--platforms", "linux64", "--out", str(out)],
-                   cwd=ROOT, check=True)
-    return out
-
 
 TWO = """name = "two"
 [[vehicle]]
