@@ -4,8 +4,8 @@
 //! [--piers P]] [PATH]`; without options the default FMU's (the committed
 //! `modelDescription/modelDescription.xml`), without a path to stdout. The test
 //! `tests/fmi_model_description.rs` fails when the committed file differs from what this writes.
-//! The FMU's binary instantiates the default build only for now (another build's GUID is
-//! refused at instantiation).
+//! The same binary serves every build: at instantiation it reads the build from the FMU's
+//! `resources/build.toml` (written by `scripts/build_fmu.py`) and checks the GUID against it.
 use std::io::Write;
 use std::process::ExitCode;
 use vehicle_bridge::fmi2::model_description::model_description_xml_for;

@@ -4,8 +4,8 @@
 //! structure with 1-based `ModelVariables` indices. A writer for another FMI version takes
 //! the same inputs and writes its own elements.
 use crate::model::description::{
-    direct_dependencies, outputs, real_text, start_text, CAPABILITIES, DEFAULT_START_TIME,
-    DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, MODEL_DESCRIPTION, MODEL_IDENTIFIER,
+    direct_dependencies, model_description_text, outputs, real_text, start_text, CAPABILITIES,
+    DEFAULT_START_TIME, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME, MODEL_IDENTIFIER,
 };
 use crate::model::guid::guid_of;
 use crate::model::layout::{default_layout, Layout};
@@ -133,6 +133,7 @@ fn write_document<W: io::Write>(w: &mut Writer<W>, layout: &Layout) -> io::Resul
     );
     let caps = CAPABILITIES;
     let derivative_order = caps.max_output_derivative_order.to_string();
+    let description = model_description_text(layout);
     w.write_event(quick_xml::events::Event::Decl(
         quick_xml::events::BytesDecl::new("1.0", Some("UTF-8"), None),
     ))?;
@@ -141,7 +142,7 @@ fn write_document<W: io::Write>(w: &mut Writer<W>, layout: &Layout) -> io::Resul
             ("fmiVersion", "2.0"),
             ("modelName", MODEL_IDENTIFIER),
             ("guid", guid.as_str()),
-            ("description", MODEL_DESCRIPTION),
+            ("description", description.as_str()),
             ("generationTool", tool.as_str()),
             ("variableNamingConvention", "structured"),
             ("numberOfEventIndicators", "0"),

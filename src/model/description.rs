@@ -14,6 +14,21 @@ use super::variables::Start;
 pub const MODEL_IDENTIFIER: &str = "VehicleBridge";
 /// The model's description text.
 pub const MODEL_DESCRIPTION: &str = "Vehicle-bridge interaction with braking and acceleration (Ju & Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements";
+
+/// The model's description in the modelDescription of a build: the default FMU's
+/// [`MODEL_DESCRIPTION`], or for a slot build its slots and their kinds.
+pub fn model_description_text(layout: &super::layout::Layout) -> String {
+    match layout.build.slots {
+        None => MODEL_DESCRIPTION.to_string(),
+        Some(n) => format!(
+            "Vehicle-bridge interaction with braking and acceleration (Ju & Lin 2007): 2-D frame \
+             bridge, {n} vehicle slot{} (two-axle, sprung-mass, three-axle, tractor-semitrailer, \
+             rail-car vehicles; moving forces and trains from vehicle files), moving wheel \
+             elements",
+            if n == 1 { "" } else { "s" }
+        ),
+    }
+}
 /// Default experiment start time (s).
 pub const DEFAULT_START_TIME: f64 = 0.0;
 /// Default experiment stop time (s): the paper's example 2, case 1, rear axle off + 0.5 s.
