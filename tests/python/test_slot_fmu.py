@@ -22,9 +22,21 @@ from fmpy.validation import validate_fmu
 
 from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
-import build_fmu  # noqa: E402
-import md_variables  # noqa: E402
+
+
+def _script_module(name: str):
+    """scripts/<name>.py as a module, loaded from its file (the scripts are not a package)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # build_fmu imports md_variables by name
+    spec.loader.exec_module(module)
+    return module
+
+
+md_variables = _script_module("md_variables")
+build_fmu = _script_module("build_fmu")
 
 SLOTS, SENSORS, AXLES, PIERS = 3, 5, 8, 4  # conftest.SLOT_BUILD; axles and piers the defaults
 BUILD_SCRIPT = ROOT / "scripts" / "build_fmu.py"
