@@ -45,10 +45,16 @@ fn smooth_road_no_warning() {
 #[test]
 fn rough_road_tensile_contact_is_warned_once_per_wheel() {
     let w = warnings_of_example_2(1e-6);
-    let tensile: Vec<&String> = w.iter().filter(|m| m.contains(", tensile (static")).collect();
+    let tensile: Vec<&String> = w
+        .iter()
+        .filter(|m| m.contains(", tensile (static"))
+        .collect();
     assert!(!tensile.is_empty(), "{w:#?}");
     for m in &w {
-        assert!(m.starts_with("t = ") && m.contains("averaged over the last 2"), "{m}");
+        assert!(
+            m.starts_with("t = ") && m.contains("averaged over the last 2"),
+            "{m}"
+        );
         assert!(m.contains("contact.R1") || m.contains("contact.R2"), "{m}");
     }
     // Once per wheel and kind of excess: at most 2 wheels x 2 kinds.
