@@ -8,7 +8,8 @@
 //! Each seed is a realistic starting point the fuzzer mutates from: states taken in each
 //! reachable FMI state (and of a bridge other than the default, so that restoring rebuilds the
 //! model), parameter sets of the paper's cases and of the absurd values masters send, and
-//! the call sequences of common masters.
+//! the call sequences of common masters, and slot builds with vehicles by kind and from files
+//! (moving forces, trains), refused kinds and files, and states carried to other builds.
 #![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
 mod fmi_support;
 
@@ -288,6 +289,209 @@ fn sequence_seeds() -> Vec<(String, Vec<u8>)> {
     seeds
 }
 
+/// The slot-build target's seeds (input format: tests/fmi_support/slot_input.rs).
+fn slot_build_seeds() -> Vec<(String, Vec<u8>)> {
+    use fmi_support::slot_input::*;
+    use vehicle_bridge::model::build::Build;
+    use vehicle_bridge::model::layout::shared;
+    /// The header of a build of `v` slots, `s` sensors, `j` axles, 4 piers, with the vehicle
+    /// file `template` (none: the file is the insert alone), the other build `other` and the
+    /// records set in initialization mode when `init_first`.
+    fn header(
+        v: u8,
+        s: u8,
+        j: u8,
+        template: Option<usize>,
+        other: u8,
+        init_first: bool,
+    ) -> [u8; HEADER] {
+        let mut h = [0u8; HEADER];
+        h[0] = (v - 1) | u8::from(init_first) << 2 | other << 3;
+        (h[1], h[2], h[3]) = (s - 1, j - 1, 3);
+        h[4] = u8::try_from(template.unwrap_or(TEMPLATES.len())).unwrap();
+        h[5] = 255; // the insert after the template
+        h
+    }
+    let mut seeds = Vec::new();
+    let mut push = |name: &str,
+                    h: [u8; HEADER],
+                    insert: &str,
+                    build: Option<&str>,
+                    sets: &[(&str, Set)],
+                    ops: &[&str]| {
+        let b = match build {
+            Some(text) => Build::from_toml(text).unwrap(),
+            None => build_of(&h),
+        };
+        let layout = shared(b).unwrap();
+        let records: Vec<_> = sets.iter().map(|(n, v)| record(&layout, n, *v)).collect();
+        let bytes = encode(
+            h,
+            insert.as_bytes(),
+            build.map(str::as_bytes),
+            &records,
+            ops,
+        );
+        seeds.push((format!("{name}.bin"), bytes));
+    };
+    let file = |f: &str| choice(FILES, f);
+    let kind = |k: &str| choice(KINDS, k);
+    // The default FMU's vehicle in slot 1; its state refused by the default FMU.
+    push(
+        "two_axle_in_slot_1",
+        header(1, 4, 8, None, 0, false),
+        "",
+        None,
+        &[("vehicle[1].v0", Set::Real(20.0))],
+        &[
+            "fmi2DoStep",
+            "fmi2DoStep",
+            "fmi2SetReal",
+            "0",
+            "100",
+            "fmi2DoStep",
+            "fmi2GetReal",
+        ],
+    );
+    push(
+        "moving_force_file",
+        header(2, 4, 8, Some(1), 2, false),
+        "",
+        None,
+        &[
+            ("vehicle[1].kind", kind("none")),
+            ("vehicle[2].file", file(VEHICLE_FILE)),
+            ("vehicle[2].x0", Set::Real(-5.0)),
+            ("vehicle[2].v0", Set::Real(20.0)),
+        ],
+        &[
+            "fmi2DoStep",
+            "fmi2DoStep",
+            "fmi2SetReal",
+            "1",
+            "80",
+            "fmi2DoStep",
+            "fmi2DoStep",
+        ],
+    );
+    push(
+        "train_preset_file",
+        header(1, 4, 32, Some(2), 3, true),
+        "",
+        None,
+        &[
+            ("vehicle[1].file", file(URI)),
+            ("vehicle[1].x0", Set::Real(-300.0)),
+            ("vehicle[1].v0", Set::Real(0.0)),
+        ],
+        &["fmi2DoStep", "fmi2DoStep", "fmi2GetReal"],
+    );
+    // Refused at initialization; then reset and run on the defaults.
+    push(
+        "refused_kind",
+        header(2, 4, 8, None, 0, false),
+        "",
+        None,
+        &[("vehicle[2].kind", kind("moving_force"))],
+        &[
+            "fmi2Reset",
+            "fmi2SetupExperiment",
+            "fmi2EnterInitializationMode",
+            "fmi2ExitInitializationMode",
+            "fmi2DoStep",
+        ],
+    );
+    push(
+        "file_and_kind_clash",
+        header(2, 4, 8, Some(1), 0, true),
+        "",
+        None,
+        &[
+            ("vehicle[2].kind", kind("two_axle")),
+            ("vehicle[2].file", file(VEHICLE_FILE)),
+        ],
+        &[],
+    );
+    push(
+        "malformed_file",
+        header(1, 4, 8, None, 0, false),
+        "kind = \"moving_force\"\n[[axle]]\nP = [1,\n",
+        None,
+        &[("vehicle[1].file", file(ABSOLUTE))],
+        &[],
+    );
+    // A rollback across reset, and the final state into a build of another slot count.
+    push(
+        "cross_build_state",
+        header(3, 6, 8, Some(0), 1, false),
+        "",
+        None,
+        &[
+            ("vehicle[2].file", file(VEHICLE_FILE)),
+            ("vehicle[2].x0", Set::Real(-20.0)),
+            ("vehicle[3].kind", kind("sprung_mass")),
+            ("vehicle[3].x0", Set::Real(-40.0)),
+        ],
+        &[
+            "fmi2DoStep",
+            "fmi2GetFMUstate",
+            "0",
+            "fmi2DoStep",
+            "fmi2SetFMUstate",
+            "0",
+            "fmi2DoStep",
+            "fmi2Terminate",
+            "fmi2Reset",
+            "fmi2SetupExperiment",
+            "fmi2EnterInitializationMode",
+            "fmi2SetFMUstate",
+            "0",
+            "fmi2DeSerializeFMUstate",
+            "0",
+            "1",
+            "fmi2DoStep",
+        ],
+    );
+    // A longer file of the input's own bytes (libFuzzer's length limit starts at the longest
+    // seed): a train of three cars of three kinds, one a moving force.
+    push(
+        "train_of_three_kinds",
+        header(2, 3, 12, None, 3, false),
+        "kind = \"train\"\n[[car]]\nkind = \"three_axle\"\nm3 = 9000.0\n[[car]]\n\
+         kind = \"sprung_mass\"\ngap = 2.5\n[[car]]\nkind = \"moving_force\"\ngap = 3.0\n\
+         mass = 1000.0\n[[car.axle]]\nP = 5e4\nd = 0.0\n[[car.axle]]\nP = 5e4\nd = 1.2\n",
+        None,
+        &[
+            ("vehicle[1].kind", kind("none")),
+            ("vehicle[2].file", file(URI)),
+            ("vehicle[2].x0", Set::Real(-25.0)),
+            ("vehicle[2].v0", Set::Real(15.0)),
+        ],
+        &[
+            "fmi2DoStep",
+            "fmi2SetReal",
+            "1",
+            "64",
+            "fmi2DoStep",
+            "fmi2GetFMUstate",
+            "1",
+            "fmi2DoStep",
+        ],
+    );
+    push(
+        "build_toml_with_a_train_of_cars",
+        header(1, 4, 8, Some(6), 2, false),
+        "",
+        Some("vehicles = 2\naxles = 4\nsensors = 2\n"),
+        &[
+            ("vehicle[2].file", file(VEHICLE_FILE)),
+            ("vehicle[2].x0", Set::Real(-30.0)),
+        ],
+        &["fmi2DoStep", "fmi2DoStep"],
+    );
+    seeds
+}
+
 #[test]
 fn deserialize_state_seeds_are_accepted_by_this_build() {
     let seeds = state_seeds();
@@ -320,4 +524,9 @@ fn parameter_seeds_are_current() {
 #[test]
 fn call_sequence_seeds_are_current() {
     write_or_check("call_sequence", &sequence_seeds(), true);
+}
+
+#[test]
+fn slot_build_seeds_are_current() {
+    write_or_check("slot_build", &slot_build_seeds(), true);
 }

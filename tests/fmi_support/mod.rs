@@ -17,6 +17,7 @@ use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::variables::{by_name, Vr};
 
 pub mod sequence_ops;
+pub mod slot_input;
 pub mod standard;
 
 /// Newmark substeps one fuzzed step asks for at most. A fuzz input may set (or restore) any
