@@ -174,3 +174,90 @@ fn a_snapshot_that_fails_to_restore_leaves_the_run_as_it_was() {
         assert_eq!(a.to_bits(), b.to_bits(), "{vr:?}");
     }
 }
+
+/// A slot build's FMU of the build text `build` in a temporary resources folder `tag`, in
+/// initialization mode; the folder is removed by the caller.
+fn slot_fmu_in_init(
+    tag: &str,
+    build: &str,
+) -> (
+    Fmu,
+    vehicle_bridge::model::layout::Layout,
+    std::path::PathBuf,
+) {
+    use vehicle_bridge::model::build::{Build, BUILD_FILE};
+    use vehicle_bridge::model::guid::guid_of;
+    use vehicle_bridge::model::layout::Layout;
+    let dir = std::env::temp_dir().join(format!("vb_{tag}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join(BUILD_FILE), build).unwrap();
+    let layout = Layout::new(Build::from_toml(build).unwrap()).unwrap();
+    let guid = CString::new(guid_of(&layout)).unwrap();
+    let uri = format!("file://{}", dir.display()).replace(' ', "%20");
+    let f = Fmu::try_new(tag, &guid, Some(&uri), false).unwrap_or_else(|r| panic!("{r:?}"));
+    // SAFETY: a live instance.
+    f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+    f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
+    (f, layout, dir)
+}
+
+/// slot_build target, 2026-12-20 (its first 120 s run, after 431 executions;
+/// fuzz/seeds/slot_build/every_slot_none.bin): a slot build with every slot's kind `none`
+/// (slot 1 set to none, the others none from the start) was refused at
+/// fmi2ExitInitializationMode with "parameter vehicle count = 0 is out of range (allowed: at
+/// least one vehicle)", the physics' own check, naming no variable. Now the FMU names
+/// vehicle[1].kind and says that one of the slots needs a vehicle (src/model/params.rs,
+/// `build_config_for`); one slot with a kind initializes.
+#[test]
+fn a_slot_build_with_every_slot_empty_is_refused_by_name() {
+    let set_kind =
+        |f: &Fmu, layout: &vehicle_bridge::model::layout::Layout, k: usize, text: &str| {
+            let vr = layout.by_name(&format!("vehicle[{k}].kind")).unwrap().0;
+            let text = CString::new(text).unwrap();
+            // SAFETY: one-element arrays; the string lives across the call.
+            f.ok(unsafe { fmi2SetString(f.c, &vr, 1, &text.as_ptr()) });
+        };
+    let (f, layout, dir) = slot_fmu_in_init("regression_empty_slots", "vehicles = 4\n");
+    set_kind(&f, &layout, 1, "none");
+    let status = f.exit_init();
+    refused_naming(
+        &f,
+        status,
+        &["vehicle[1].kind = \"none\"", "at least one of the 4 slots"],
+    );
+    // A vehicle in slot 3 only is a vehicle.
+    let (g, _, _) = slot_fmu_in_init("regression_empty_slots", "vehicles = 4\n");
+    set_kind(&g, &layout, 1, "none");
+    set_kind(&g, &layout, 3, "sprung_mass");
+    g.ok(g.exit_init());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// slot_build target, 2026-12-20 (its second 120 s run, after about 1,600 executions;
+/// fuzz/seeds/slot_build/subnormal_pier_height.bin): bridge.pierHeight = 6.3e-322 (a subnormal,
+/// "> 0" passes) makes the pier elements' stiffness overflow, and fmi2ExitInitializationMode
+/// was refused with "the bridge effective matrix is not positive definite; check the
+/// parameters", naming none. Now such a refusal names the variables the matrix is made of:
+/// the bridge's and pier's (and the solver's for an effective matrix), or the vehicles' slots
+/// (src/model/params.rs, `simulation_err`).
+#[test]
+fn a_singular_bridge_matrix_names_the_bridge_variables() {
+    let f = Fmu::in_init("regression_singular");
+    f.ok(f.set_real("bridge.pierHeight", 6.3e-322));
+    let status = f.exit_init();
+    refused_naming(
+        &f,
+        status,
+        &[
+            "the bridge effective matrix is not positive definite",
+            "bridge.pierHeight",
+            "pier.I",
+            "solver.dt",
+        ],
+    );
+    // Found with it: a tiny deck's length is printed in exponent form, not with 300 digits.
+    let g = Fmu::in_init("regression_tiny_deck");
+    g.ok(g.set_real("bridge.spanLength", 1e-300));
+    let status = g.exit_init();
+    refused_naming(&g, status, &["sensor[1].x = 20", "deck length = 3e-300 m"]);
+}

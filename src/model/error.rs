@@ -80,6 +80,14 @@ pub enum ModelError {
     },
     /// A call that needs the simulation before it exists.
     NoSimulation,
+    /// A matrix of the model is singular in floating point although every parameter is in its
+    /// range (e.g. a pier 1e-300 m high): the variables it is made of.
+    Singular {
+        /// The matrix (`bridge effective`, `vehicle stiffness on rigid ground`).
+        matrix: &'static str,
+        /// The variables that enter it, in words.
+        check: String,
+    },
 }
 
 impl From<PhysicsError> for ModelError {
@@ -127,6 +135,9 @@ impl fmt::Display for ModelError {
             Self::Argument { reason } => write!(f, "{reason}"),
             Self::Unsupported { reason } => write!(f, "not supported: {reason}"),
             Self::Snapshot { reason } => write!(f, "invalid FMU state: {reason}"),
+            Self::Singular { matrix, check } => {
+                write!(f, "the {matrix} matrix is not positive definite; check {check}")
+            }
             Self::NoSimulation => write!(
                 f,
                 "the simulation does not exist (it is built from the parameters when initialization ends, or at the first read of an output during it)"

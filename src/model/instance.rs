@@ -22,7 +22,7 @@ use super::layout::{Binding, Layout, Row};
 use super::lifecycle::Phase;
 use super::logging::{Level, LogCategory, LogSettings, Message};
 use super::outputs::OutputPlan;
-use super::params::build_config_for;
+use super::params::{build_config_for, simulation_err};
 use super::uri::file_uri_to_path;
 use super::values::{Value, Values};
 use super::variables::{Causality, VarType};
@@ -281,7 +281,11 @@ impl Instance {
             }
         }
         let built = build_config_for(&self.layout, &self.values, self.resources.as_deref())
-            .and_then(|(config, vehicle_of)| Ok((Simulation::new(config)?, vehicle_of)));
+            .and_then(|(config, vehicle_of)| {
+                let sim = Simulation::new(config)
+                    .map_err(|e| simulation_err(&self.layout, &self.values, &vehicle_of, e))?;
+                Ok((sim, vehicle_of))
+            });
         let (sim, vehicle_of) = match built {
             Ok(built) => built,
             Err(error) => {
@@ -587,7 +591,9 @@ impl Instance {
                             &snap.values,
                             self.resources.as_deref(),
                         )?;
-                        let mut sim = Simulation::new(config)?;
+                        let mut sim = Simulation::new(config).map_err(|e| {
+                            simulation_err(&self.layout, &snap.values, &vehicle_of, e)
+                        })?;
                         sim.restore(state)?;
                         self.install(sim, snap.values.clone(), vehicle_of);
                     }

@@ -12,7 +12,7 @@
 //! `max(deck length, x0) + 200 m`.
 use super::error::ModelError;
 use super::layout::{
-    default_layout, global_rows, table_kinds, Binding, Field, Global, Layout, Row,
+    default_layout, global_rows, table_kinds, Binding, Field, Global, Layout, Row, BRIDGE_ROWS,
 };
 use super::uri::resolve_resource;
 use super::values::Values;
@@ -93,6 +93,67 @@ fn physics_err(layout: &Layout, vehicles: &[Option<usize>], e: PhysicsError) -> 
     ModelError::Physics(e)
 }
 
+/// An error of building the simulation (`Simulation::new`) as the FMU reports it: a matrix
+/// that is singular in floating point names the variables it is made of (the bridge's, or
+/// those of the vehicles in the slots of `vehicle_of`; the physics does not say which vehicle).
+pub fn simulation_err(
+    layout: &Layout,
+    values: &Values,
+    vehicle_of: &[Option<usize>],
+    e: PhysicsError,
+) -> ModelError {
+    let PhysicsError::NotPositiveDefinite { matrix } = e else {
+        return e.into();
+    };
+    let names: Vec<&str> = if matrix.contains("bridge") {
+        let solver = [Global::SolverDt, Global::SolverBeta, Global::SolverGamma];
+        layout
+            .rows
+            .iter()
+            .filter(|r| match r.binding {
+                Binding::Global(g) => {
+                    BRIDGE_ROWS.iter().any(|b| b.global == g)
+                        || (matrix.contains("effective") && solver.contains(&g))
+                }
+                _ => false,
+            })
+            .map(|r| r.name.as_str())
+            .collect()
+    } else {
+        // Each vehicle's file when it has one, else its kind, else (the default FMU) its
+        // parameters.
+        let occupied = |k: usize| vehicle_of.get(k).copied().flatten().is_some();
+        let rows = |k: usize| {
+            layout
+                .rows
+                .iter()
+                .enumerate()
+                .filter(move |(_, r)| match r.binding {
+                    Binding::SlotKind(s) | Binding::SlotFile(s) => s == k,
+                    Binding::SlotParam { slot, .. } => slot == k,
+                    _ => false,
+                })
+        };
+        (0..layout.build.slot_count())
+            .filter(|&k| occupied(k))
+            .flat_map(|k| {
+                let file = rows(k).find(|(i, r)| {
+                    matches!(r.binding, Binding::SlotFile(_)) && !values.string_at(*i).is_empty()
+                });
+                let kind = rows(k).find(|(_, r)| matches!(r.binding, Binding::SlotKind(_)));
+                match file.or(kind) {
+                    Some((_, r)) => vec![r.name.as_str()],
+                    None => rows(k).map(|(_, r)| r.name.as_str()).collect(),
+                }
+            })
+            .collect()
+    };
+    ModelError::Singular {
+        matrix,
+        check: format!("the parameters {}", names.join(", ")),
+    }
+}
+
 /// The row (value reference and row) of global parameter `g` in `layout`.
 fn global_row(layout: &Layout, g: Global) -> (usize, &str) {
     layout
@@ -107,10 +168,11 @@ fn check_sensors(layout: &Layout, values: &Values, deck_length: f64) -> Result<(
         if let Binding::SensorX(_) = row.binding {
             let x = values.real_at(i);
             if !(x.is_finite() && (0.0..=deck_length).contains(&x)) {
+                let number = vbi_physics::error::number;
                 return Err(param_err(
                     &row.name,
-                    x,
-                    &format!(">= 0 and <= deck length = {deck_length} m"),
+                    number(x),
+                    &format!(">= 0 and <= deck length = {} m", number(deck_length)),
                 ));
             }
         }
@@ -386,6 +448,22 @@ pub fn build_config_for(
             })
         })
         .collect();
+    if cfg.vehicles.is_empty() {
+        // Every slot empty (the default FMU always has its vehicle): the physics needs one;
+        // named by the first slot's kind, which is "none" as all are.
+        let kind = layout
+            .rows
+            .get(kind_row[0])
+            .map_or("vehicle[1].kind", |r| r.name.as_str());
+        return Err(param_err(
+            kind,
+            "\"none\"",
+            &format!(
+                "a kind other than none, or a vehicle[k].file, in at least one of the {slots} \
+                 slots: the bridge needs a vehicle"
+            ),
+        ));
+    }
     cfg.validate().map_err(|e| match file_key(&e) {
         // A vehicle from a file: its parameters have no variables; the file's key is named.
         Some((v, key, value, allowed)) if file_of[slot_of[v].unwrap_or(0)].is_some() => {
