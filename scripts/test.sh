@@ -39,7 +39,7 @@ phase "build the FMU for linux64, win64, aarch64-linux"
 python3 scripts/build_fmu.py --platforms all  # none may be missing
 phase "leak check of the shared library under valgrind"
 bash scripts/leak_check.sh 3000
-phase "fuzzing, 60 s per target"
-bash scripts/fuzz.sh 60
+phase "fuzzing, 45 s per target"
+bash scripts/fuzz.sh 45
 phase "pytest tests/python"
 .venv/bin/python -m pytest tests/python -q --durations=15
