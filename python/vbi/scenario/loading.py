@@ -163,6 +163,35 @@ def load(path: str | Path) -> Scenario:
     return from_dict(d, path)
 
 
+def output_and_stop(path: Path, d: dict, stop_keys, rule_names) -> tuple:
+    """The [output] interval and the [stop] table of a scenario: (interval, stop time or None,
+    {rule: bool} for `rule_names`, tail, max_time). A fixed time and the rules exclude each
+    other; without a time at least one rule must be on (all are by default)."""
+    out, stop = d.get("output", {}), d.get("stop", {})
+    check_keys(f"{path}: [output]", out, OUTPUT_KEYS)
+    check_keys(f"{path}: [stop]", stop, stop_keys)
+    interval = number(f"{path}: [output] interval", out.get("interval", 1e-3), minimum=0.0,
+                      exclusive_min=True)
+    stop_time = (number(f"{path}: [stop] time", stop["time"], minimum=0.0, exclusive_min=True)
+                 if "time" in stop else None)
+    rules = {}
+    for k in rule_names:
+        rules[k] = stop.get(k, "time" not in stop)
+        if not isinstance(rules[k], bool):
+            raise UserError(f"{path}: [stop] {k} = {rules[k]!r}: needs true or false")
+        if stop_time is not None and k in stop:
+            raise UserError(f"{path}: [stop] time = {stop_time:g} and {k} exclude each other: "
+                            f"a fixed stop time, or the rules {' / '.join(rule_names)} (the "
+                            "first met, then tail)")
+    if stop_time is None and not any(rules.values()):
+        raise UserError(f"{path}: [stop] needs time = ..., "
+                        + " or ".join(f"{k} = true" for k in rule_names))
+    tail = number(f"{path}: [stop] tail", stop.get("tail", 0.5), minimum=0.0)
+    max_time = number(f"{path}: [stop] max_time", stop.get("max_time", 120.0), minimum=0.0,
+                      exclusive_min=True)
+    return interval, stop_time, rules, tail, max_time
+
+
 def from_dict(d: dict, path: Path) -> Scenario:
     """A scenario from the contents of a scenario file (or a run's record, `record`); `path`
     names it in messages, and relative file names are read from its folder."""
@@ -230,28 +259,8 @@ def from_dict(d: dict, path: Path) -> Scenario:
                     kw[k] = number(f"{where}: {k}", dc[k], minimum=lo, maximum=hi,
                                    exclusive_min=lo is not None, exclusive_max=hi is not None)
             schedule = SpeedCycle(data[:, 0], data[:, 1], **kw)
-    out, stop = d.get("output", {}), d.get("stop", {})
-    check_keys(f"{path}: [output]", out, OUTPUT_KEYS)
-    check_keys(f"{path}: [stop]", stop, STOP_KEYS)
-    interval = number(f"{path}: [output] interval", out.get("interval", 1e-3), minimum=0.0,
-                      exclusive_min=True)
-    stop_time = (number(f"{path}: [stop] time", stop["time"], minimum=0.0, exclusive_min=True)
-                 if "time" in stop else None)
-    rules = {}
-    for k in ("rear_off_deck", "stopped"):
-        rules[k] = stop.get(k, "time" not in stop)
-        if not isinstance(rules[k], bool):
-            raise UserError(f"{path}: [stop] {k} = {rules[k]!r}: needs true or false")
-        if stop_time is not None and k in stop:
-            raise UserError(f"{path}: [stop] time = {stop_time:g} and {k} exclude each other: "
-                            "a fixed stop time, or the rules rear_off_deck / stopped (the first "
-                            "met, then tail)")
-    if stop_time is None and not any(rules.values()):
-        raise UserError(f"{path}: [stop] needs time = ..., rear_off_deck = true or "
-                        "stopped = true")
-    tail = number(f"{path}: [stop] tail", stop.get("tail", 0.5), minimum=0.0)
-    max_time = number(f"{path}: [stop] max_time", stop.get("max_time", 120.0), minimum=0.0,
-                      exclusive_min=True)
+    timing = output_and_stop(path, d, STOP_KEYS, ("rear_off_deck", "stopped"))
+    interval, stop_time, rules, tail, max_time = timing
     fmu = None
     if "fmu" in d:
         fmu = Path(d["fmu"])

@@ -37,7 +37,7 @@ import numpy as np
 from .. import kinematics as kin
 from ..errors import InputWarning, UserError, check_keys, number
 from ..fmu import Model, Slave
-from .loading import SEGMENT_KEYS, file_name, profile_next_to
+from .loading import SEGMENT_KEYS, file_name, output_and_stop, profile_next_to
 from .running import Result
 from .schedules import EPS_T, Segment, SegmentSchedule
 
@@ -141,22 +141,8 @@ def from_dict(d: dict, path: Path) -> TrafficScenario:
             v0=number(f"{where}: v0", v.get("v0", 30.0), minimum=0.0),
             parameters={n: number(f"{where}: parameters.{n}", x) for n, x in params.items()},
             schedule=_segments(where, v.get("segment"))))
-    out, stop = d.get("output", {}), d.get("stop", {})
-    check_keys(f"{path}: [output]", out, ("interval",))
-    check_keys(f"{path}: [stop]", stop, STOP_KEYS)
-    interval = number(f"{path}: [output] interval", out.get("interval", 1e-3), minimum=0.0,
-                      exclusive_min=True)
-    stop_time = (number(f"{path}: [stop] time", stop["time"], minimum=0.0, exclusive_min=True)
-                 if "time" in stop else None)
-    rules = {}
-    for k in ("off_deck", "stopped"):
-        rules[k] = stop.get(k, "time" not in stop)
-        if not isinstance(rules[k], bool):
-            raise UserError(f"{path}: [stop] {k} = {rules[k]!r}: needs true or false")
-        if stop_time is not None and k in stop:
-            raise UserError(f"{path}: [stop] time and {k} exclude each other")
-    if stop_time is None and not any(rules.values()):
-        raise UserError(f"{path}: [stop] needs time = ..., off_deck = true or stopped = true")
+    interval, stop_time, rules, tail, max_time = output_and_stop(
+        path, d, STOP_KEYS, ("off_deck", "stopped"))
     fmu = None
     if "fmu" in d:
         fmu = Path(d["fmu"]) if Path(d["fmu"]).is_absolute() else path.parent / d["fmu"]
@@ -165,9 +151,7 @@ def from_dict(d: dict, path: Path) -> TrafficScenario:
         parameters=profile_next_to(path, dict(d.get("parameters", {}))),
         vehicles=vehicles, interval=interval, stop_time=stop_time,
         off_deck=rules["off_deck"], stopped=rules["stopped"],
-        tail=number(f"{path}: [stop] tail", stop.get("tail", 0.5), minimum=0.0),
-        max_time=number(f"{path}: [stop] max_time", stop.get("max_time", 120.0), minimum=0.0,
-                        exclusive_min=True),
+        tail=tail, max_time=max_time,
         fmu=fmu, description=d.get("description", ""), source=str(path))
 
 
