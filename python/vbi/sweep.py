@@ -263,13 +263,16 @@ def daf_rows(results, ref):
     return rows
 
 
-def run_serial(fmu_bytes, points, base, progress=True):
+def run_serial(fmu_bytes, points, base, progress=True, task=None, extra=()):
+    """task(fmu_bytes, point, base, *extra) of every point (default: run_point), in order."""
     from tqdm import tqdm
-    return [run_point(fmu_bytes, p, base)
+    task = task or run_point
+    return [task(fmu_bytes, p, base, *extra)
             for p in tqdm(points, desc="sweep (serial)", disable=not progress)]
 
 
-def run_dask(fmu_bytes, points, base, client, progress=True):
+def run_dask(fmu_bytes, points, base, client, progress=True, task=None, extra=()):
+    """run_serial's results, each point a dask task (the FMU's bytes scattered once)."""
     from dask.distributed import as_completed
     from tqdm import tqdm
 
@@ -287,7 +290,8 @@ def run_dask(fmu_bytes, points, base, client, progress=True):
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
     fmu_future = client.scatter(fmu_bytes, broadcast=True)
-    futures = [client.submit(run_point, fmu_future, p, base, pure=False) for p in points]
+    futures = [client.submit(task or run_point, fmu_future, p, base, *extra, pure=False)
+               for p in points]
     index = {f.key: i for i, f in enumerate(futures)}
     results = [None] * len(points)
     try:

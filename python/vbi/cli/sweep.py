@@ -3,6 +3,7 @@ serially."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 
@@ -25,10 +26,16 @@ def add(sub, parents) -> None:
                     "midspan deflection, governing span), u (sensor[2].u), V (pier base shear, "
                     "20 ms moving average, governing pier). Definition: docs/tools.md. Writes "
                     "<out>/sweep.csv, sweep.json and daf_w.png, daf_u.png, daf_V.png. Runs on a "
-                    "dask LocalCluster, a running scheduler (--scheduler) or serially.")
+                    "dask LocalCluster, a running scheduler (--scheduler) or serially. A "
+                    "traffic scenario ([[vehicle]] tables) as SCENARIO makes it a convoy sweep "
+                    "on a slot FMU: --vehicles x --gap x v0 x decel x x_brake x seed, every "
+                    "vehicle braking when vehicle 1 reaches x_brake; peaks of the summed and "
+                    "largest pier base shear and of the deck, and their convoy factors over "
+                    "one vehicle; writes <out>/convoy.csv, convoy.json, convoy.png.")
     p.add_argument("scenario", metavar="SCENARIO", nargs="?", default=None,
                    help="a scenario file whose [parameters] are the start values of every "
-                        "point (default: the FMU's defaults)")
+                        "point (default: the FMU's defaults); a traffic scenario: a convoy "
+                        "sweep of its [[vehicle]] tables")
     p.add_argument("--vary", metavar="NAME=SPEC", type=variation, action="append", default=[],
                    help="one more grid dimension: an FMU parameter and its values, as "
                         "first:last:count (evenly spaced) or a comma-separated list, e.g. "
@@ -46,6 +53,13 @@ def add(sub, parents) -> None:
     p.add_argument("--Gd", type=finite, default=0.0,
                    help="road.Gd, the ISO 8608 road PSD (m3); 0 = smooth road (seeds then "
                         "have no effect)")
+    p.add_argument("--vehicles", type=int_list, default=None, metavar="N[,N...]",
+                   help="convoy sweep (SCENARIO a traffic scenario): vehicle counts, "
+                        "comma-separated (default: 1 and the FMU's vehicle slots; 1, the "
+                        "reference of the convoy factors, is always run)")
+    p.add_argument("--gap", type=finite_list, default=None, metavar="G[,G...]",
+                   help="convoy sweep: clear distances from a vehicle's last axle to the first "
+                        "axle of the one behind (m, >= 0), comma-separated (default: 10,25,50)")
     p.add_argument("--serial", action="store_true", help="run in this process, no dask")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="address of a running dask scheduler (default: a LocalCluster)")
@@ -111,6 +125,43 @@ def dask_client(args):
     return Client(cluster), cluster, f"dask LocalCluster, {args.workers} workers"
 
 
+def check_options(args) -> None:
+    """UserError for the seeds, Gd and where-to-run options that no sweep can take."""
+    from ..extras import require
+
+    for s in args.seeds:
+        if s < 0:
+            raise UserError(f"--seeds {s}: road seeds must be >= 0")
+    if args.Gd < 0:
+        raise UserError(f"--Gd {args.Gd:g}: the road PSD must be >= 0 m3 (0 = smooth road)")
+    if args.scheduler and args.serial:
+        raise UserError("--serial and --scheduler exclude each other")
+    if not args.serial:
+        require("distributed", "a sweep on dask", " (or use --serial)")
+
+
+@contextlib.contextmanager
+def workers(args):
+    """(dask client or None for --serial, its description), closed on every exit path."""
+    client, cluster, how = (None, None, "serial") if args.serial else dask_client(args)
+    try:
+        yield client, how
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_points(client, fmu_bytes, points, base, progress, task=None, extra=()):
+    """vbi.sweep.run_serial (client None) or run_dask of task (default: one braking run)."""
+    from .. import sweep
+
+    if client is None:
+        return sweep.run_serial(fmu_bytes, points, base, progress, task, extra)
+    return sweep.run_dask(fmu_bytes, points, base, client, progress, task, extra)
+
+
 def run(args) -> int:
     from .. import sweep
 
@@ -123,22 +174,21 @@ def run(args) -> int:
 def _run(args) -> int:
     import numpy as np
 
+    from . import sweep_convoy
+
+    if sweep_convoy.is_convoy(args):
+        return sweep_convoy.run(args)
+    if args.vehicles is not None or args.gap is not None:
+        raise UserError("--vehicles and --gap are for a convoy sweep: give a traffic scenario "
+                        "([[vehicle]] tables) as SCENARIO")
+
     from .. import peaks, sweep
-    from ..extras import require
     from ..output import write_table
     from ..paths import fmu_path, out_dir
 
     fmu = fmu_path(args.fmu)
     out = out_dir(args.out, "sweep")
-    for s in args.seeds:
-        if s < 0:
-            raise UserError(f"--seeds {s}: road seeds must be >= 0")
-    if args.Gd < 0:
-        raise UserError(f"--Gd {args.Gd:g}: the road PSD must be >= 0 m3 (0 = smooth road)")
-    if args.scheduler and args.serial:
-        raise UserError("--serial and --scheduler exclude each other")
-    if not args.serial:
-        require("distributed", "a sweep on dask", " (or use --serial)")
+    check_options(args)
     model = sweep.model_from_bytes(fmu.read_bytes())
     base = start_values(args, model, tuple(SET_BY_THE_SWEEP))  # the scenario's [parameters]
     varied = varied_values(args, model)
@@ -158,22 +208,13 @@ def _run(args) -> int:
         sweep.check_point(p, deck)
     progress = not args.quiet and sys.stderr.isatty()
     # the cluster first: a wrong --scheduler is reported before minutes of work
-    client, cluster, how = (None, None, "serial") if args.serial else dask_client(args)
-    try:
+    with workers(args) as (client, how):
         t0 = time.perf_counter()
         ref = sweep.static_references(fmu_bytes, base, points)
         t_ref = time.perf_counter() - t0
         t0 = time.perf_counter()
-        if client is None:
-            results = sweep.run_serial(fmu_bytes, points, base, progress)
-        else:
-            results = sweep.run_dask(fmu_bytes, points, base, client, progress)
+        results = run_points(client, fmu_bytes, points, base, progress)
         wall = time.perf_counter() - t0
-    finally:
-        if client is not None:
-            client.close()
-        if cluster is not None:
-            cluster.close()
     rows = sweep.daf_rows(results, ref)
     names = list(rows[0].keys())
     units = {n: sweep.UNITS.get(n, model.unit(n) if n in model.var else "") for n in names}

@@ -103,6 +103,34 @@ def _segments(where: str, items) -> SegmentSchedule:
     return SegmentSchedule(segs)
 
 
+def vehicle_of(where: str, v, path: Path) -> tuple[str | None, Path | None, dict]:
+    """(kind, file, parameters) of a [[vehicle]] table: a kind of the FMU and its parameters,
+    or a vehicle file (relative to the scenario file's folder); UserError names the key."""
+    if not isinstance(v, dict):
+        raise UserError(f"{where}: must be a table")
+    check_keys(where, v, VEHICLE_KEYS)
+    if ("kind" in v) == ("file" in v):
+        raise UserError(f"{where}: give kind = \"...\" or file = \"vehicle.toml\" (one)")
+    file = None
+    if "file" in v:
+        if not isinstance(v["file"], str):
+            raise UserError(f"{where}: file must be a string")
+        file = (path.parent / v["file"]).resolve()
+        if not file.is_file():
+            raise UserError(f"{where}: file = {v['file']!r}: {file} not found (a relative "
+                            "name is read from the scenario file's folder)")
+    elif not isinstance(v["kind"], str):
+        raise UserError(f"{where}: kind must be a string")
+    params = v.get("parameters", {})
+    if not isinstance(params, dict):
+        raise UserError(f"{where}: parameters must be a table of numbers")
+    if file is not None and params:
+        raise UserError(f"{where}: parameters and file: the file gives the vehicle's "
+                        "parameters")
+    return (v.get("kind"), file,
+            {n: number(f"{where}: parameters.{n}", x) for n, x in params.items()})
+
+
 def from_dict(d: dict, path: Path) -> TrafficScenario:
     """A traffic scenario from the contents of its file; UserError names the key."""
     check_keys(str(path), d, KEYS)
@@ -114,33 +142,12 @@ def from_dict(d: dict, path: Path) -> TrafficScenario:
     vehicles = []
     for k, v in enumerate(d["vehicle"], 1):
         where = f"{path}: [[vehicle]] {k}"
-        if not isinstance(v, dict):
-            raise UserError(f"{where}: must be a table")
-        check_keys(where, v, VEHICLE_KEYS)
-        if ("kind" in v) == ("file" in v):
-            raise UserError(f"{where}: give kind = \"...\" or file = \"vehicle.toml\" (one)")
-        file = None
-        if "file" in v:
-            if not isinstance(v["file"], str):
-                raise UserError(f"{where}: file must be a string")
-            file = (path.parent / v["file"]).resolve()
-            if not file.is_file():
-                raise UserError(f"{where}: file = {v['file']!r}: {file} not found (a relative "
-                                "name is read from the scenario file's folder)")
-        elif not isinstance(v["kind"], str):
-            raise UserError(f"{where}: kind must be a string")
-        params = v.get("parameters", {})
-        if not isinstance(params, dict):
-            raise UserError(f"{where}: parameters must be a table of numbers")
-        if file is not None and params:
-            raise UserError(f"{where}: parameters and file: the file gives the vehicle's "
-                            "parameters")
+        kind, file, params = vehicle_of(where, v, path)
         vehicles.append(TrafficVehicle(
-            kind=v.get("kind"), file=file,
+            kind=kind, file=file,
             x0=number(f"{where}: x0", v.get("x0", 0.0)),
             v0=number(f"{where}: v0", v.get("v0", 30.0), minimum=0.0),
-            parameters={n: number(f"{where}: parameters.{n}", x) for n, x in params.items()},
-            schedule=_segments(where, v.get("segment"))))
+            parameters=params, schedule=_segments(where, v.get("segment"))))
     interval, stop_time, rules, tail, max_time = output_and_stop(
         path, d, STOP_KEYS, ("off_deck", "stopped"))
     fmu = None
@@ -160,17 +167,24 @@ def slots_of(model: Model) -> int:
     return sum(1 for n in model.var if SLOT_INPUT.fullmatch(n))
 
 
-def start_values(scn: TrafficScenario, model: Model) -> dict:
-    """The FMU start values of the scenario, checked against the FMU; UserError names the
-    build_fmu.py options when the FMU has too few slots."""
-    n, slots = len(scn.vehicles), slots_of(model)
+def check_slots(n: int, model: Model, source: str) -> int:
+    """The FMU's slot count; UserError naming the build_fmu.py options when it has fewer than
+    `n` vehicle slots."""
+    slots = slots_of(model)
     if slots < n:
         what = ("it is the default FMU, with one vehicle and no slots" if slots == 0 else
                 f"it has {slots} vehicle slot{'s' if slots > 1 else ''}")
-        raise UserError(f"{scn.source}: {n} vehicles, but the FMU {model.fmu}: {what}. Build "
+        raise UserError(f"{source}: {n} vehicles, but the FMU {model.fmu}: {what}. Build "
                         f"one with `python3 scripts/build_fmu.py --vehicles {n} --sensors 4` "
                         "(dist/VehicleBridge-{n}v4s.fmu) and give it with --fmu or fmu = "
                         "\"...\"".replace("{n}", str(n)))
+    return slots
+
+
+def start_values(scn: TrafficScenario, model: Model) -> dict:
+    """The FMU start values of the scenario, checked against the FMU; UserError names the
+    build_fmu.py options when the FMU has too few slots."""
+    n, slots = len(scn.vehicles), check_slots(len(scn.vehicles), model, scn.source)
     values = dict(scn.parameters)
     for k, v in enumerate(scn.vehicles, 1):
         p = f"vehicle[{k}]"
