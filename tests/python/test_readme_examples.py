@@ -41,3 +41,21 @@ def test_readme_example_runs_from_any_folder(index, wants, tmp_path, fmu_path):
     for w in wants:
         assert re.search(w, out.stdout), out.stdout
     assert list(tmp_path.iterdir()) == []  # nothing left in the working folder
+
+
+def test_readme_train_and_convoy_example(tmp_path, slot_fmu_path):
+    """The README's train and convoy from FMPy (section "Slot builds") on the session's slot
+    build, from a folder outside the checkout: the speeds and stops are the closed form of the
+    inputs (12.8 m/s; 103.125 m from each truck's start, to the 10 mm the print shows), and it
+    prints what the README says it prints."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("A train and a convoy from FMPy"):text.index("### From Python")]
+    code, printed = re.findall(r"```(?:python|text)\n(.*?)```", section, re.S)
+    assert "'dist/VehicleBridge-3v5s.fmu'" in code
+    code = code.replace("'dist/VehicleBridge-3v5s.fmu'", repr(str(slot_fmu_path)))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         cwd=tmp_path, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert "v = 12.800 m/s" in out.stdout and "x = 103.12, 77.62, 52.12 m" in out.stdout
+    assert out.stdout == printed, (out.stdout, printed)
+    assert list(tmp_path.iterdir()) == []
