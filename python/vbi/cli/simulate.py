@@ -65,7 +65,6 @@ def recorded_run(given: str):
 def run(args) -> int:
     from .. import peaks
     from .. import scenario as scn_mod
-    from ..fmu import FMUError, Model
     from ..paths import fmu_path, out_dir
 
     if (args.scenario is None) == (args.from_run is None):
@@ -84,22 +83,7 @@ def run(args) -> int:
         raise UserError(f"{path}: fmu = {str(fmu)!r} not found")
     if isinstance(scn, scn_mod.traffic.TrafficScenario):
         return run_traffic(args, path, scn, fmu, out)
-    model = Model(fmu)
-    if guid is not None and model.md.guid != guid:
-        warn("simulate", f"{fmu} is not the FMU of the recorded run (GUID {model.md.guid}, "
-                         f"recorded {guid}): the results may differ")
-    try:
-        t0 = time.perf_counter()
-        try:
-            res = scn_mod.run(scn, model, progress=not args.quiet and sys.stderr.isatty())
-        except FMUError as e:
-            e.context = str(path)
-            raise
-        wall = time.perf_counter() - t0
-        values = {n: res.parameters.get(n, model.start(n)) for n in model.parameters}
-        guid_of = model.md.guid
-    finally:
-        model.close()
+    res, wall, values, guid_of = run_on_fmu(args, path, fmu, scn_mod.run, scn, guid)
     sensors = {f"sensor[{k}]": float(values[f"sensor[{k}].x"]) for k in range(1, 5)}
     facts = peaks.bridge_facts(values)
     rows = peaks.peaks(res["time"], res.__getitem__, peaks.channels(res.names, facts["piers"]),
@@ -130,25 +114,36 @@ def run(args) -> int:
     return 0
 
 
-def run_traffic(args, path: Path, scn, fmu: Path, out: Path) -> int:
-    """vbi simulate of a traffic scenario ([[vehicle]] tables): the run, its events, each
-    vehicle's end state, the pier base force envelopes, the CSV, JSON and figure."""
+def run_on_fmu(args, path: Path, fmu: Path, runner, scn, guid: str | None = None):
+    """(result, wall time, every parameter's value, the FMU's GUID) of runner(scn, model) on
+    the FMU, extracted for the run and removed after it; an FMU error names the scenario. A
+    recorded run's GUID that is not the FMU's is said."""
     from ..fmu import FMUError, Model
-    from ..scenario import traffic
 
     model = Model(fmu)
+    if guid is not None and model.md.guid != guid:
+        warn("simulate", f"{fmu} is not the FMU of the recorded run (GUID {model.md.guid}, "
+                         f"recorded {guid}): the results may differ")
     try:
         t0 = time.perf_counter()
         try:
-            res = traffic.run(scn, model, progress=not args.quiet and sys.stderr.isatty())
+            res = runner(scn, model, progress=not args.quiet and sys.stderr.isatty())
         except FMUError as e:
             e.context = str(path)
             raise
         wall = time.perf_counter() - t0
         values = {n: res.parameters.get(n, model.start(n)) for n in model.parameters}
-        guid = model.md.guid
+        return res, wall, values, model.md.guid
     finally:
         model.close()
+
+
+def run_traffic(args, path: Path, scn, fmu: Path, out: Path) -> int:
+    """vbi simulate of a traffic scenario ([[vehicle]] tables): the run, its events, each
+    vehicle's end state, the pier base force envelopes, the CSV, JSON and figure."""
+    from ..scenario import traffic
+
+    res, wall, values, guid = run_on_fmu(args, path, fmu, traffic.run, scn)
     n = len(scn.vehicles)
     envelope = {q: traffic.pier_envelope(res, q) for q in ("V", "M", "N")}
     csv_path = out / f"{scn.name}.csv"
