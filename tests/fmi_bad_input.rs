@@ -629,17 +629,6 @@ impl Rng {
     }
 }
 
-fn serialized(f: &Fmu) -> Vec<u8> {
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    f.ok(unsafe { fmi2GetFMUstate(f.c, &mut s) });
-    let mut n = 0;
-    f.ok(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) });
-    let mut b = vec![0u8; n];
-    f.ok(unsafe { fmi2SerializeFMUstate(f.c, s, b.as_mut_ptr().cast(), n) });
-    f.ok(unsafe { fmi2FreeFMUstate(f.c, &mut s) });
-    b
-}
-
 /// FNV-1a 64 (the checksum the FMU uses; public algorithm), to forge payloads whose
 /// checksum is right so that the payload parser itself is exercised.
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -664,7 +653,7 @@ fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
 fn deserialize_garbage_bytes() {
     let f = Fmu::ready("garbage");
     f.ok(f.step(0.0, 0.01));
-    let good = serialized(&f);
+    let good = f.serialize_current();
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut cases = 0;
     let mut check = |f: &Fmu, bytes: &[u8], what: &str| {

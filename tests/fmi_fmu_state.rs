@@ -19,14 +19,6 @@ fn run(f: &Fmu, from: usize, n: usize) -> Vec<Vec<u64>> {
         .collect()
 }
 
-fn serialize(f: &Fmu, s: fmi2FMUstate) -> Vec<u8> {
-    let mut n = 0usize;
-    f.ok(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) });
-    let mut bytes = vec![0u8; n];
-    f.ok(unsafe { fmi2SerializeFMUstate(f.c, s, bytes.as_mut_ptr().cast(), n) });
-    bytes
-}
-
 #[test]
 fn get_set_and_serialize_continue_bit_identically() {
     let f = Fmu::ready("orig");
@@ -34,7 +26,7 @@ fn get_set_and_serialize_continue_bit_identically() {
     let mut s: fmi2FMUstate = std::ptr::null_mut();
     f.ok(unsafe { fmi2GetFMUstate(f.c, &mut s) });
     assert!(!s.is_null());
-    let bytes = serialize(&f, s);
+    let bytes = f.serialize(s);
     let reference = run(&f, 30, 30);
 
     f.ok(unsafe { fmi2SetFMUstate(f.c, s) });
@@ -82,7 +74,7 @@ fn corrupt_truncated_and_foreign_bytes_are_rejected() {
     run(&f, 0, 5);
     let mut s: fmi2FMUstate = std::ptr::null_mut();
     f.ok(unsafe { fmi2GetFMUstate(f.c, &mut s) });
-    let bytes = serialize(&f, s);
+    let bytes = f.serialize(s);
     f.ok(unsafe { fmi2FreeFMUstate(f.c, &mut s) });
 
     let mut flipped = bytes.clone();

@@ -57,32 +57,13 @@ fn write_or_check(target: &str, seeds: &[(String, Vec<u8>)], exact: bool) {
     }
 }
 
-fn serialize_current(f: &Fmu) -> Vec<u8> {
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    let mut n = 0usize;
-    // SAFETY: live instance; the buffer has the size the FMU asked for; the state is freed.
-    unsafe {
-        f.ok(fmi2GetFMUstate(f.c, &mut state));
-        f.ok(fmi2SerializedFMUstateSize(f.c, state, &mut n));
-        let mut bytes = vec![0u8; n];
-        f.ok(fmi2SerializeFMUstate(
-            f.c,
-            state,
-            bytes.as_mut_ptr().cast(),
-            n,
-        ));
-        f.ok(fmi2FreeFMUstate(f.c, &mut state));
-        bytes
-    }
-}
-
 fn state_seeds() -> Vec<(String, Vec<u8>)> {
     let mut seeds = Vec::new();
     let f = Fmu::new("seed");
-    seeds.push(("instantiated.bin".to_string(), serialize_current(&f)));
+    seeds.push(("instantiated.bin".to_string(), f.serialize_current()));
     f.ok(unsafe { fmi2SetupExperiment(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
     f.ok(unsafe { fmi2EnterInitializationMode(f.c) });
-    seeds.push(("initialization.bin".to_string(), serialize_current(&f)));
+    seeds.push(("initialization.bin".to_string(), f.serialize_current()));
     f.ok(unsafe { fmi2ExitInitializationMode(f.c) });
     let mut t = 0.0;
     for _ in 0..20 {
@@ -90,14 +71,14 @@ fn state_seeds() -> Vec<(String, Vec<u8>)> {
         f.ok(f.step(t, 1e-3));
         t += 1e-3;
     }
-    seeds.push(("step_complete.bin".to_string(), serialize_current(&f)));
+    seeds.push(("step_complete.bin".to_string(), f.serialize_current()));
     f.ok(unsafe { fmi2Terminate(f.c) });
-    seeds.push(("terminated.bin".to_string(), serialize_current(&f)));
+    seeds.push(("terminated.bin".to_string(), f.serialize_current()));
     // Error after a refused step: the state still holds the run.
     let g = Fmu::ready("seed_error");
     g.ok(g.step(0.0, 1e-3));
     assert_eq!(g.step(1.0, 1e-3), fmi2Status::fmi2Error);
-    seeds.push(("error.bin".to_string(), serialize_current(&g)));
+    seeds.push(("error.bin".to_string(), g.serialize_current()));
     // Another bridge (one span, four elements, on a rough road): restoring rebuilds the model.
     let h = Fmu::new("seed_small");
     h.ok(h.set_integer("bridge.nSpans", 1));
@@ -111,7 +92,7 @@ fn state_seeds() -> Vec<(String, Vec<u8>)> {
     h.ok(unsafe { fmi2EnterInitializationMode(h.c) });
     h.ok(unsafe { fmi2ExitInitializationMode(h.c) });
     h.ok(h.step(0.0, 5e-3));
-    seeds.push(("one_span_rough.bin".to_string(), serialize_current(&h)));
+    seeds.push(("one_span_rough.bin".to_string(), h.serialize_current()));
     seeds
 }
 

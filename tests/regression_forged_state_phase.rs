@@ -25,13 +25,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 fn impossible_fmi_state_codes_are_rejected() {
     let f = Fmu::ready("forged");
     f.ok(f.step(0.0, 0.01));
-    let mut s: fmi2FMUstate = std::ptr::null_mut();
-    f.ok(unsafe { fmi2GetFMUstate(f.c, &mut s) });
-    let mut n = 0;
-    f.ok(unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) });
-    let mut good = vec![0u8; n];
-    f.ok(unsafe { fmi2SerializeFMUstate(f.c, s, good.as_mut_ptr().cast(), n) });
-    f.ok(unsafe { fmi2FreeFMUstate(f.c, &mut s) });
+    let good = f.serialize_current();
     assert_eq!(
         good[HEADER], 3,
         "payload starts with the FMI state code (stepComplete)"

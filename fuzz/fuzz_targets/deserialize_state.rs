@@ -44,16 +44,6 @@ fn no_fatal(f: &Fmu, s: fmi2Status, what: &str) -> fmi2Status {
     s
 }
 
-fn serialize(f: &Fmu, state: fmi2FMUstate) -> Vec<u8> {
-    let mut n = 0usize;
-    // SAFETY: state came from this instance.
-    f.ok(unsafe { fmi2SerializedFMUstateSize(f.c, state, &mut n) });
-    let mut bytes = vec![0u8; n];
-    // SAFETY: the buffer has the size the FMU asked for.
-    f.ok(unsafe { fmi2SerializeFMUstate(f.c, state, bytes.as_mut_ptr().cast(), n) });
-    bytes
-}
-
 fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: bytes is a valid buffer of its length.
@@ -76,7 +66,7 @@ fn try_state(bytes: &[u8]) {
         return;
     }
     // Accepted: its canonical bytes are a fixed point of serialize(deserialize(.)).
-    let once = serialize(&f, state);
+    let once = f.serialize(state);
     let (s2, again) = deserialize(&f, &once);
     assert_eq!(
         s2,
@@ -84,7 +74,7 @@ fn try_state(bytes: &[u8]) {
         "own bytes rejected: {:#?}",
         f.records()
     );
-    assert_eq!(serialize(&f, again), once, "serialization is not canonical");
+    assert_eq!(f.serialize(again), once, "serialization is not canonical");
 
     let snap = Snapshot::deserialize(bytes, &vehicle_bridge::model::guid())
         .expect("the FMU accepted these bytes");

@@ -355,22 +355,6 @@ fn step(f: &Fmu, layout: &Layout) -> fmi2Status {
     checked(f, "fmi2DoStep", || f.step(t, h))
 }
 
-fn serialize(f: &Fmu, state: fmi2FMUstate) -> Vec<u8> {
-    let mut n = 0usize;
-    // SAFETY: state came from this instance; the buffer has the size the FMU asked for.
-    unsafe {
-        f.ok(fmi2SerializedFMUstateSize(f.c, state, &mut n));
-        let mut bytes = vec![0u8; n];
-        f.ok(fmi2SerializeFMUstate(
-            f.c,
-            state,
-            bytes.as_mut_ptr().cast(),
-            n,
-        ));
-        bytes
-    }
-}
-
 fn deserialize(f: &Fmu, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     // SAFETY: bytes is a valid buffer of its length.
@@ -586,7 +570,7 @@ fn calls(a: &Fmu, layout: &Layout, ops: &[u8]) {
                 let Some((state, phase)) = slots[from].as_ref().map(|s| (s.state, s.phase)) else {
                     continue;
                 };
-                let bytes = serialize(a, state);
+                let bytes = a.serialize(state);
                 let (s, fresh) = deserialize(a, &bytes);
                 if s == fmi2Status::fmi2OK {
                     if let Some(old) = slots[to].take() {
@@ -661,12 +645,7 @@ fn calls(a: &Fmu, layout: &Layout, ops: &[u8]) {
 /// The final FMU state of `a` restored into other instances (module docs).
 fn transfer(a: &Fmu, layout: &Layout, this_guid: &str, other: Option<Build>, folder: &Folder) {
     let (sa, va) = outputs(a, layout);
-    let mut state: fmi2FMUstate = std::ptr::null_mut();
-    // SAFETY: a live instance.
-    a.ok(unsafe { fmi2GetFMUstate(a.c, &mut state) });
-    let bytes = serialize(a, state);
-    // SAFETY: a state of this instance, freed once.
-    a.ok(unsafe { fmi2FreeFMUstate(a.c, &mut state) });
+    let bytes = a.serialize_current();
 
     // (a) Another instance of the same build: restores exactly.
     let b = instantiate("slot_b", this_guid, Some(&folder.uri("a")))

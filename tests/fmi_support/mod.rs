@@ -265,6 +265,34 @@ impl Fmu {
         unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
     }
 
+    /// The bytes of FMU state `state` of this instance (fmi2SerializedFMUstateSize, then
+    /// fmi2SerializeFMUstate into a buffer of that size; both must succeed).
+    pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0usize;
+        // SAFETY: state came from this instance; the buffer has the size the FMU asked for.
+        unsafe {
+            self.ok(fmi2SerializedFMUstateSize(self.c, state, &mut n));
+            let mut bytes = vec![0u8; n];
+            self.ok(fmi2SerializeFMUstate(
+                self.c,
+                state,
+                bytes.as_mut_ptr().cast(),
+                n,
+            ));
+            bytes
+        }
+    }
+
+    /// The bytes of this instance's current state: a state got, serialized and freed.
+    pub fn serialize_current(&self) -> Vec<u8> {
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: live instance; the state is freed once.
+        self.ok(unsafe { fmi2GetFMUstate(self.c, &mut state) });
+        let bytes = self.serialize(state);
+        self.ok(unsafe { fmi2FreeFMUstate(self.c, &mut state) });
+        bytes
+    }
+
     /// All Real outputs, bit patterns, in table order.
     pub fn output_bits(&self) -> Vec<u64> {
         let vrs: Vec<u32> = vehicle_bridge::model::variables::VARIABLES
