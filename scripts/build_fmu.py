@@ -4,6 +4,7 @@ or as a slot build of it.
 
     python3 scripts/build_fmu.py [--no-cargo] [--platforms P[,P...]] [--out dist/VehicleBridge.fmu]
     python3 scripts/build_fmu.py --vehicles N [--sensors M] [--axles J] [--piers P] [...]
+    python3 scripts/build_fmu.py --binaries-from dist/VehicleBridge.fmu [--vehicles N ...] [...]
 
 Without --vehicles/--sensors/--axles/--piers: the default FMU, the paper's variables
 (`vehicle.*`, input `a0`, 4 sensors, 4 piers). With them: a slot build, N vehicle slots
@@ -16,6 +17,12 @@ unless --no-cargo, which needs that binary built already) and stops with its mes
 refuses them. The same library serves every build: at instantiation it reads the build from
 resources/build.toml and refuses a GUID that is not that build's. The default output of a slot
 build is dist/VehicleBridge-<N>v<M>s[-<J>a][-<P>p].fmu (-<J>a, -<P>p when given).
+
+--binaries-from FMU packs the binaries of an FMU already built (its binaries/<folder>/ files,
+byte for byte; with --platforms only those, each of which it must have) instead of building
+the library: a slot build that ships exactly the default FMU's binaries without compiling them
+again, as tests/python/conftest.py packs its slot FMU (the cross builds take minutes).
+gen_model_description is still built unless --no-cargo.
 
 Standard library only, so it runs before the virtual environment exists. Platforms (the FMU's
 binaries/ folders):
@@ -567,7 +574,7 @@ def packed_model_description(folders: list[str], slot: SlotBuild | None = None) 
     return text.replace(anchor, platforms_annotation(folders) + anchor).encode("utf-8")
 
 
-def archive_entries(info: md_variables.ModelInfo, libraries: dict[Platform, Path],
+def archive_entries(info: md_variables.ModelInfo, libraries: dict[Platform, bytes],
                     slot: SlotBuild | None = None,
                     fmu_name: str = "") -> dict[str, tuple[bytes, int]]:
     folders = [p.folder for p in libraries]
@@ -577,8 +584,7 @@ def archive_entries(info: md_variables.ModelInfo, libraries: dict[Platform, Path
             documentation_html(info, folders, slot, fmu_name).encode("utf-8"), FILE_MODE),
     }
     for p, library in libraries.items():
-        entries[f"binaries/{p.folder}/{info.model_identifier}{p.suffix}"] = (
-            library.read_bytes(), EXEC_MODE)
+        entries[f"binaries/{p.folder}/{info.model_identifier}{p.suffix}"] = (library, EXEC_MODE)
     files = [p for p in RESOURCES.rglob("*") if p.is_file()] if RESOURCES.is_dir() else []
     for p in files:
         entries["resources/" + p.relative_to(RESOURCES).as_posix()] = (p.read_bytes(), FILE_MODE)
@@ -613,6 +619,35 @@ def write_zip(path: Path, entries: dict[str, tuple[bytes, int]]) -> None:
         raise
 
 
+def binaries_of(fmu: Path, spec: str | None, ident: str) -> dict[Platform, bytes]:
+    """The libraries that FMU ships (--binaries-from): {platform: bytes} of its
+    binaries/<folder>/<ident><suffix>, every platform it has or those of `spec` (the
+    --platforms list, each of which it must have). Exits when it has none of them."""
+    try:
+        with zipfile.ZipFile(fmu) as zf:
+            names = set(zf.namelist())
+            found = {p: zf.read(f"binaries/{p.folder}/{ident}{p.suffix}")
+                     for p in PLATFORMS.values()
+                     if f"binaries/{p.folder}/{ident}{p.suffix}" in names}
+    except (OSError, zipfile.BadZipFile) as e:
+        raise SystemExit(f"build_fmu: --binaries-from {fmu}: not a readable FMU ({e})")
+    if spec is not None:
+        wanted = (list(PLATFORMS) if spec == "all"
+                  else [n.strip() for n in spec.split(",") if n.strip()])
+        unknown = [n for n in wanted if n not in PLATFORMS]
+        if unknown or not wanted:
+            raise SystemExit(f"build_fmu: unknown platform(s) {unknown or spec!r}; "
+                             f"choose from {', '.join(PLATFORMS)} or all")
+        missing = [n for n in wanted if PLATFORMS[n] not in found]
+        if missing:
+            raise SystemExit(f"build_fmu: --binaries-from {fmu} has no {', '.join(missing)} binary")
+        found = {p: b for p, b in found.items() if p.folder in wanted}
+    if not found:
+        raise SystemExit(f"build_fmu: --binaries-from {fmu} ships no binary of "
+                         f"{', '.join(PLATFORMS)}")
+    return found
+
+
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--no-cargo", action="store_true", help="pack the library already built")
@@ -622,6 +657,9 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--platforms", metavar="P[,P...]",
                     help=f"binaries to build and pack: {', '.join(PLATFORMS)} or all "
                          "(default: all that this machine can build)")
+    ap.add_argument("--binaries-from", metavar="FMU", type=Path,
+                    help="pack the binaries of FMU, byte for byte, instead of building them "
+                         "(all it has, or those of --platforms)")
     slots = ap.add_argument_group(
         "slot build", "any of these given: a slot build (module docstring); the counts and their "
         f"defaults are checked by {GEN_BIN} (src/model/build.rs, Build::from_args)")
@@ -632,7 +670,7 @@ def main(argv: list[str]) -> int:
     if options and "vehicles" not in options:
         ap.error("a slot build needs --vehicles N (--sensors, --axles and --piers count its "
                  "sensors, axles and piers)")
-    platforms, notes = select_platforms(args.platforms)
+    platforms, notes = ([], []) if args.binaries_from else select_platforms(args.platforms)
     for n in notes:
         print(n, file=sys.stderr)
 
@@ -655,19 +693,23 @@ def main(argv: list[str]) -> int:
         out = args.out if args.out.is_absolute() else Path.cwd() / args.out
     else:
         out = ROOT / "dist" / (slot.file_name(info) if slot else "VehicleBridge.fmu")
-    if not args.no_cargo:
-        build(platforms, target)
-    libraries = {p: p.library(target) for p in platforms}
-    absent = [f"build_fmu: {lib} not found (did the {p.folder} build run?)"
-              for p, lib in libraries.items() if not lib.is_file()]
-    if absent:
-        print("\n".join(absent), file=sys.stderr)
-        return 1
+    if args.binaries_from is not None:
+        libraries = binaries_of(args.binaries_from, args.platforms, info.model_identifier)
+        source = f" from {args.binaries_from}"
+    else:
+        if not args.no_cargo:
+            build(platforms, target)
+        paths = {p: p.library(target) for p in platforms}
+        absent = [f"build_fmu: {lib} not found (did the {p.folder} build run?)"
+                  for p, lib in paths.items() if not lib.is_file()]
+        if absent:
+            print("\n".join(absent), file=sys.stderr)
+            return 1
+        libraries, source = {p: lib.read_bytes() for p, lib in paths.items()}, ""
 
     write_zip(out, archive_entries(info, libraries, slot, out.name))
-    print(f"build_fmu: wrote {out} ({out.stat().st_size} bytes; binaries: "
-          + ", ".join(f"{p.folder} {lib.stat().st_size} bytes" for p, lib in libraries.items())
-          + ")")
+    print(f"build_fmu: wrote {out} ({out.stat().st_size} bytes; binaries{source}: "
+          + ", ".join(f"{p.folder} {len(lib)} bytes" for p, lib in libraries.items()) + ")")
     return 0
 
 

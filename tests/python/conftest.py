@@ -40,15 +40,16 @@ SLOT_BUILD = ["--vehicles", "3", "--sensors", "5"]
 
 @pytest.fixture(scope="session")
 def slot_fmu_path(fmu_path, tmp_path_factory) -> Path:
-    """A slot build packed once per session with the linux64 library that `fmu_path` built.
-    cargo runs (build_fmu.py without --no-cargo), but only to build gen_model_description if it
-    is not there yet: the library is up to date by then, so its build is a no-op. With
-    VBI_TEST_SLOT_FMU set, that FMU instead (while developing)."""
+    """A slot build packed once per session with the binaries of `fmu_path`, byte for byte
+    (build_fmu.py --binaries-from: every platform that FMU ships, so the cross-binary tests run
+    the slot build on each; nothing is compiled again). cargo runs only to build
+    gen_model_description if it is not there yet. With VBI_TEST_SLOT_FMU set, that FMU instead
+    (while developing)."""
     if os.environ.get("VBI_TEST_SLOT_FMU"):
         return Path(os.environ["VBI_TEST_SLOT_FMU"]).resolve()
     out = tmp_path_factory.mktemp("slot_fmu") / "VehicleBridge-3v5s.fmu"
     subprocess.run([sys.executable, str(ROOT / "scripts" / "build_fmu.py"), *SLOT_BUILD,
-                    "--platforms", "linux64", "--out", str(out)], cwd=ROOT, check=True)
+                    "--binaries-from", str(fmu_path), "--out", str(out)], cwd=ROOT, check=True)
     assert out.is_file()
     return out
 

@@ -324,6 +324,36 @@ def test_refused_options_are_reported(slot_fmu_path, tmp_path, args, said):
     assert not out.exists()
 
 
+def test_binaries_are_the_default_fmus(fmu_path, slot_fmu_path, tmp_path):
+    """conftest packs the slot build with --binaries-from fmu_path: the default FMU's binaries,
+    byte for byte, for every platform it ships (the cross-binary tests run the slot build on
+    each), and their list in the modelDescription's VendorAnnotations."""
+    def binaries(fmu):
+        with zipfile.ZipFile(fmu) as zf:
+            return {n: zf.read(n) for n in zf.namelist() if n.startswith("binaries/")}
+
+    shipped = binaries(fmu_path)
+    assert shipped and binaries(slot_fmu_path) == shipped
+    with zipfile.ZipFile(slot_fmu_path) as zf:
+        md = zf.read("modelDescription.xml").decode("utf-8")
+    for name in shipped:
+        assert f'<Platform folder="{name.split("/")[1]}"' in md, name
+    # A platform that the FMU given does not ship, or an FMU without binaries: refused, named.
+    bare = tmp_path / "bare.fmu"
+    with zipfile.ZipFile(bare, "w") as zf:
+        zf.writestr("modelDescription.xml", "<fmiModelDescription/>")
+    for given, platforms, said in ((bare, [], "ships no binary of linux64"),
+                                   (slot_fmu_path, ["--platforms", "linux64,mips"],
+                                    "unknown platform(s) ['mips']")):
+        out = tmp_path / "x.fmu"
+        run = subprocess.run([sys.executable, str(BUILD_SCRIPT), "--no-cargo", *platforms,
+                              "--binaries-from", str(given), "--vehicles", "2", "--out",
+                              str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        assert run.returncode != 0 and said in run.stderr, run.stderr
+        assert not out.exists()
+
+
 def test_no_cargo_without_gen_model_description_fails_clearly(tmp_path):
     env = {**os.environ, "CARGO_TARGET_DIR": str(tmp_path / "empty-target")}
     run = run_build("--vehicles", "2", "--out", str(tmp_path / "x.fmu"), env=env)
