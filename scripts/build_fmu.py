@@ -682,6 +682,9 @@ def main(argv: list[str]) -> int:
         print(f"build_fmu: fmiVersion is {info.fmi_version!r}, expected '2.0'", file=sys.stderr)
         return 1
 
+    # Before anything is built: --binaries-from's FMU has the binaries asked for.
+    shipped = (binaries_of(args.binaries_from, args.platforms, info.model_identifier)
+               if args.binaries_from is not None else None)
     target = cargo_target_dir()
     slot = slot_build(options, target, args.no_cargo) if options else None
     if slot is not None:
@@ -693,9 +696,8 @@ def main(argv: list[str]) -> int:
         out = args.out if args.out.is_absolute() else Path.cwd() / args.out
     else:
         out = ROOT / "dist" / (slot.file_name(info) if slot else "VehicleBridge.fmu")
-    if args.binaries_from is not None:
-        libraries = binaries_of(args.binaries_from, args.platforms, info.model_identifier)
-        source = f" from {args.binaries_from}"
+    if shipped is not None:
+        libraries, source = shipped, f" from {args.binaries_from}"
     else:
         if not args.no_cargo:
             build(platforms, target)

@@ -343,6 +343,7 @@ def test_binaries_are_the_default_fmus(fmu_path, slot_fmu_path, tmp_path):
     with zipfile.ZipFile(bare, "w") as zf:
         zf.writestr("modelDescription.xml", "<fmiModelDescription/>")
     for given, platforms, said in ((bare, [], "ships no binary of linux64"),
+                                   (bare, ["--platforms", "linux64"], "has no linux64 binary"),
                                    (slot_fmu_path, ["--platforms", "linux64,mips"],
                                     "unknown platform(s) ['mips']")):
         out = tmp_path / "x.fmu"
