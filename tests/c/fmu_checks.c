@@ -1,16 +1,19 @@
-/* fmu_checks.c: `fmu_driver check LIBRARY GUID VR VR [NAME=VR...]`, call-sequence and
- * bad-input checks against a shipped binary through the C API (fmu_driver.c loads the library
- * and calls `check`; the functions and the logger are those of fmu_driver.h).
+/* fmu_checks.c: `fmu_driver check LIBRARY GUID VR VR [ROLE=VR | ROLE=NAME=VR...]`, call-sequence
+ * and bad-input checks against a shipped binary through the C API (fmu_driver.c loads the
+ * library and calls `check`; the functions and the logger are those of fmu_driver.h).
  *
  * The expectations are written here, one per check (there is no table, unlike for `matrix`),
  * after the Rust tests whose cases the checks mirror: tests/fmi_bad_input.rs and a few
  * sequences of tests/fmi_call_matrix.rs (see below). VR VR: two output value references
- * compared bit for bit after a step replayed from a restored FMU state; NAME=VR: the model
- * description's variables (the checks look up the ones they use by name).
+ * compared bit for bit after a step replayed from a restored FMU state. The checks name the
+ * variables they use by the default FMU's names (their roles: a0, vehicle.m1, bridge.E, ...);
+ * ROLE=VR gives the value reference of the variable of that name, ROLE=NAME=VR says that in
+ * this build the role is the variable NAME (a slot build: vehicle[1].a0 for a0, vehicle[1].m1
+ * for vehicle.m1), whose name the expected messages then contain.
  *
  * Prints one `ok` / `FAIL` line per check and `N checks, M failure(s)`; returns 0 when every
  * check passed, 1 otherwise; exits with 1 when an instance cannot even be set up, and with 2
- * when a NAME=VR that a check uses is missing. */
+ * when a ROLE that a check uses is missing. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,28 +39,57 @@ static int refused_with(fmi2Status st, const char *w1, const char *w2) {
     return st == fmi2Error && strstr(last_message, w1) && (!w2 || strstr(last_message, w2));
 }
 
-/* The variables, from the NAME=VR arguments of `check`. */
+/* The variables, from the ROLE=VR and ROLE=NAME=VR arguments of `check`. */
 static int n_var_args = 0;
 static char **var_args = NULL;
-static fmi2ValueReference var(const char *name) {
-    size_t n = strlen(name);
+/* The argument of `role` (what follows "ROLE="); exits with 2 when there is none. */
+static const char *role_arg(const char *role) {
+    size_t n = strlen(role);
     for (int i = 0; i < n_var_args; i++)
-        if (!strncmp(var_args[i], name, n) && var_args[i][n] == '=')
-            return (fmi2ValueReference)strtoul(var_args[i] + n + 1, NULL, 10);
-    fprintf(stderr, "fmu_driver: check needs the argument %s=VR\n", name);
+        if (!strncmp(var_args[i], role, n) && var_args[i][n] == '=') return var_args[i] + n + 1;
+    fprintf(stderr, "fmu_driver: check needs the argument %s=VR or %s=NAME=VR\n", role, role);
     exit(2);
+}
+static fmi2ValueReference var(const char *role) {
+    const char *a = role_arg(role), *eq = strrchr(a, '=');
+    return (fmi2ValueReference)strtoul(eq ? eq + 1 : a, NULL, 10);
+}
+/* The build's name of `role`: NAME of ROLE=NAME=VR, else the role itself. */
+static const char *name_of(const char *role) {
+    static char names[16][128];
+    static int next = 0;
+    const char *a = role_arg(role), *eq = strrchr(a, '=');
+    if (!eq) return role;
+    char *out = names[next++ % 16];
+    snprintf(out, sizeof names[0], "%.*s", (int)(eq - a), a);
+    return out;
+}
+/* `format` with each %s the build's name of `role` (an expected message), in rotating buffers. */
+static const char *said(const char *format, const char *role) {
+    static char texts[16][256];
+    static int next = 0;
+    char *out = texts[next++ % 16];
+    snprintf(out, sizeof texts[0], format, name_of(role), name_of(role));
+    return out;
 }
 #define BAD_VR 9999u /* not in the model description */
 
+/* A new instance; the run stops when there is none (a wrong GUID or resource location). */
 static fmi2Component fresh(const char *guid) {
-    return api.fmi2Instantiate("check", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
+    fmi2Component c = api.fmi2Instantiate("check", fmi2CoSimulation, guid, resource_location, &callbacks, fmi2False,
+                                          fmi2False);
+    if (!c) {
+        fprintf(stderr, "fmu_driver: fmi2Instantiate returned NULL: %s\n", last_message);
+        exit(1);
+    }
+    return c;
 }
 
 /* Set up from t = 0 and in initialization mode (`in_init`), and initialized (`ready`); the
  * run stops when that fails (nothing else could be checked). */
 static fmi2Component in_init(const char *guid) {
     fmi2Component c = fresh(guid);
-    if (!c || api.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
+    if (api.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
         api.fmi2EnterInitializationMode(c) != fmi2OK) {
         fprintf(stderr, "fmu_driver: instantiate / setup / enter initialization failed: %s\n", last_message);
         exit(1);
@@ -85,7 +117,7 @@ static void check_instantiation(const char *guid) {
     EXPECT(!strcmp(api.fmi2GetTypesPlatform(), "default"), "fmi2GetTypesPlatform is \"default\"");
     /* Refused: NULL, and the message says why. */
 #define NOT_INSTANTIATED(name, type, g, word)                                                  \
-    (last_message[0] = '\0', api.fmi2Instantiate(name, type, g, NULL, &callbacks, 0, 0) == NULL && \
+    (last_message[0] = '\0', api.fmi2Instantiate(name, type, g, resource_location, &callbacks, 0, 0) == NULL && \
                              strstr(last_message, word))
     const char *no_name = "instanceName is NULL or empty";
     EXPECT(NOT_INSTANTIATED("x", fmi2CoSimulation, "{wrong}", "GUID mismatch"), "wrong GUID: NULL, logged");
@@ -100,7 +132,7 @@ static void check_instantiation(const char *guid) {
     const fmi2CallbackFunctions no_logger = { NULL, NULL, NULL, NULL, NULL };
     const fmi2CallbackFunctions *without[2] = { NULL, &no_logger };
     for (int k = 0; k < 2; k++) {
-        fmi2Component c = api.fmi2Instantiate("x", fmi2CoSimulation, guid, NULL, without[k], 0, 0);
+        fmi2Component c = api.fmi2Instantiate("x", fmi2CoSimulation, guid, resource_location, without[k], 0, 0);
         int ok = c && api.fmi2DoStep(c, 0.0, 0.01, fmi2True) == fmi2Error && api.fmi2Reset(c) == fmi2OK &&
                  api.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK &&
                  api.fmi2EnterInitializationMode(c) == fmi2OK && api.fmi2ExitInitializationMode(c) == fmi2OK &&
@@ -215,29 +247,29 @@ static void check_values(const char *guid) {
        "fmi2SetInteger of an unknown value reference: fmi2Error, logged");
     ON(fresh, REFUSED(api.fmi2GetReal(c, &n_spans, 1, &r), "variable bridge.nSpans is of type Integer, not Real", NULL),
        "fmi2GetReal of an Integer variable: fmi2Error, logged");
-    ON(fresh, REFUSED(api.fmi2SetBoolean(c, &m1, 1, &b), "variable vehicle.m1 is of type Real, not Boolean", NULL),
+    ON(fresh, REFUSED(api.fmi2SetBoolean(c, &m1, 1, &b), said("variable %s is of type Real, not Boolean", "vehicle.m1"), NULL),
        "fmi2SetBoolean of a Real variable: fmi2Error, logged");
-    ON(fresh, REFUSED(api.fmi2GetString(c, &a0, 1, &s), "variable a0 is of type Real, not String", NULL),
+    ON(fresh, REFUSED(api.fmi2GetString(c, &a0, 1, &s), said("variable %s is of type Real, not String", "a0"), NULL),
        "fmi2GetString of a Real variable: fmi2Error, logged");
     ON(fresh, REFUSED(api.fmi2GetInteger(c, &profile, 1, &i), "road.profileFile is of type String, not Integer", NULL),
        "fmi2GetInteger of a String variable: fmi2Error, logged");
 
     /* Non-finite values are refused by fmi2SetReal itself. */
-    ON(fresh, REFUSED(api.fmi2SetReal(c, &m1, 1, &nan), "variable vehicle.m1 = NaN is not finite", NULL),
+    ON(fresh, REFUSED(api.fmi2SetReal(c, &m1, 1, &nan), said("variable %s = NaN is not finite", "vehicle.m1"), NULL),
        "fmi2SetReal of a parameter to NaN: fmi2Error, logged");
     ON(in_init, REFUSED(api.fmi2SetReal(c, &e, 1, &inf), "variable bridge.E = inf is not finite", NULL),
        "fmi2SetReal of a parameter to +inf in initialization mode: fmi2Error, logged");
     fmi2Real minus_inf = -inf;
     ON(fresh, REFUSED(api.fmi2SetReal(c, &dt, 1, &minus_inf), "variable solver.dt = -inf is not finite", NULL),
        "fmi2SetReal of a parameter to -inf: fmi2Error, logged");
-    ON(ready, REFUSED(api.fmi2SetReal(c, &a0, 1, &nan), "variable a0 = NaN is not finite", NULL) &&
+    ON(ready, REFUSED(api.fmi2SetReal(c, &a0, 1, &nan), said("variable %s = NaN is not finite", "a0"), NULL) &&
                   REFUSED(api.fmi2DoStep(c, 0.0, 0.01, fmi2True), "fmi2DoStep is not allowed in state error", NULL),
        "the input a0 = NaN before fmi2DoStep: fmi2SetReal refused, logged, and no step is made with it");
-    ON(ready, REFUSED(api.fmi2SetRealInputDerivatives(c, &a0, 1, &order, &inf), "der(a0) = inf is not finite", NULL),
+    ON(ready, REFUSED(api.fmi2SetRealInputDerivatives(c, &a0, 1, &order, &inf), said("der(%s) = inf is not finite", "a0"), NULL),
        "fmi2SetRealInputDerivatives of +inf: fmi2Error, logged");
 
     /* Finite but out of range. */
-    ON(in_init, exit_refuses(c, api.fmi2SetReal(c, &m2, 1, &minus_one), "vehicle.m2 = -1"),
+    ON(in_init, exit_refuses(c, api.fmi2SetReal(c, &m2, 1, &minus_one), said("%s = -1", "vehicle.m2")),
        "a negative mass (vehicle.m2 = -1): fmi2ExitInitializationMode refuses it, logged");
     ON(in_init, exit_refuses(c, api.fmi2SetReal(c, &dt, 1, &zero), "solver.dt = 0"),
        "a zero time step (solver.dt = 0): fmi2ExitInitializationMode refuses it, logged");
@@ -251,7 +283,7 @@ static void check_values(const char *guid) {
        "1000 spans x 1000 elements (each allowed alone): fmi2ExitInitializationMode refuses them, logged");
     ON(fresh, api.fmi2SetReal(c, &m1, 1, &zero) == fmi2OK &&
                   api.fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK &&
-                  api.fmi2EnterInitializationMode(c) == fmi2OK && exit_refuses(c, fmi2OK, "vehicle.m1 = 0"),
+                  api.fmi2EnterInitializationMode(c) == fmi2OK && exit_refuses(c, fmi2OK, said("%s = 0", "vehicle.m1")),
        "a zero mass set while instantiated: fmi2EnterInitializationMode accepts it, "
        "fmi2ExitInitializationMode refuses it, logged");
 

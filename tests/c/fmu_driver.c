@@ -5,16 +5,25 @@
  * library, the function table and the logger of fmu_driver.h; the mode `run`), fmu_checks.c
  * (`check`) and fmu_matrix.c (`matrix`).
  *
+ *   fmu_driver [--resources URI] MODE LIBRARY ...
  *   fmu_driver run    LIBRARY PLAN OUT    replays the plan, writes the outputs after each step
- *   fmu_driver check  LIBRARY GUID VR VR [NAME=VR...]
+ *   fmu_driver check  LIBRARY GUID VR VR [ROLE=VR | ROLE=NAME=VR...]
  *                                         call-sequence and bad-input checks (exit status 0 =
  *                                         pass); VR VR: two output value references compared
  *                                         bit for bit after a step replayed from a restored FMU
- *                                         state; NAME=VR: the model description's variables
- *                                         (the checks look up the ones they use by name)
- *   fmu_driver matrix LIBRARY GUID TABLE  the calling-sequence matrix of tests/fmi_call_matrix.rs:
+ *                                         state; ROLE=VR, ROLE=NAME=VR: the model description's
+ *                                         variables that the checks use, by the default FMU's
+ *                                         names (see fmu_checks.c)
+ *   fmu_driver matrix LIBRARY GUID TABLE [NAME=VR...]
+ *                                         the calling-sequence matrix of tests/fmi_call_matrix.rs:
  *                                         TABLE is tests/c/call_matrix.txt, which that test
- *                                         writes from the standard's table; see fmu_matrix.c
+ *                                         writes from the standard's table; see fmu_matrix.c.
+ *                                         NAME=VR: value references that replace the table's
+ *                                         `vr` lines (a build whose variables differ)
+ *
+ * --resources URI: the fmuResourceLocation that every fmi2Instantiate of the mode passes (the
+ * `file:` URI of the FMU's unpacked resources folder; a slot build reads its
+ * resources/build.toml from there); without it, NULL (the default FMU needs none).
  *
  * check and matrix print one `ok` / `FAIL` line per check and a summary line: check
  * `N checks, M failure(s)`, matrix `N cases, M failure(s)`.
@@ -25,7 +34,9 @@
  * make two platforms disagree:
  *   guid GUID
  *   outputs N VR...           the value references written after each step, in that order
- *   real VR BITS | integer VR INT | boolean VR 0/1     start values
+ *   real VR BITS | integer VR INT | boolean VR 0/1 | string VR TEXT
+ *                             fmi2Set* of one value (start values; between steps, inputs); TEXT
+ *                             is one token, taken as it is (no whitespace in it)
  *   init T0                   fmi2SetupExperiment(t0 = T0), enter + exit initialization mode
  *   step VR_A0 T H A0 [SLOPE] fmi2SetReal(a0), [fmi2SetRealInputDerivatives(order 1, SLOPE)],
  *                             fmi2DoStep(T, H, fmi2True)
@@ -62,6 +73,7 @@ static void lib_error(const char *path) { fprintf(stderr, "fmu_driver: dlopen(%s
 /* ---- what the modes share: the function table and the logger (fmu_driver.h) -------------- */
 
 FmuFunctions api;
+const char *resource_location = NULL;
 
 /* Looks every function of FMU_FUNCTIONS up, by the standard's name. */
 int lookup(void *(*sym)(const char *name)) {
@@ -153,7 +165,7 @@ int run(const char *plan_path, const char *out_path) {
 #define NEED(k) if (n != (k)) { fprintf(stderr, "fmu_driver: %s:%ld: '%s' takes %d fields\n", plan_path, lineno, what, (k) - 1); return 2; }
         if (!strcmp(what, "guid")) {
             NEED(2);
-            c = api.fmi2Instantiate("driver", fmi2CoSimulation, tok[1], NULL, &callbacks, fmi2False, fmi2False);
+            c = api.fmi2Instantiate("driver", fmi2CoSimulation, tok[1], resource_location, &callbacks, fmi2False, fmi2False);
             if (!c) { fprintf(stderr, "fmu_driver: fmi2Instantiate returned NULL\n"); return 1; }
             continue;
         }
@@ -172,6 +184,11 @@ int run(const char *plan_path, const char *out_path) {
             fmi2ValueReference vr = (fmi2ValueReference)strtoul(tok[1], NULL, 10);
             fmi2Integer v = (fmi2Integer)strtol(tok[2], NULL, 10);
             st = api.fmi2SetInteger(c, &vr, 1, &v);
+        } else if (!strcmp(what, "string")) {
+            NEED(3);
+            fmi2ValueReference vr = (fmi2ValueReference)strtoul(tok[1], NULL, 10);
+            fmi2String v = tok[2];
+            st = api.fmi2SetString(c, &vr, 1, &v);
         } else if (!strcmp(what, "boolean")) {
             NEED(3);
             fmi2ValueReference vr = (fmi2ValueReference)strtoul(tok[1], NULL, 10);
@@ -231,12 +248,19 @@ static Library loaded;
 static void *loaded_sym(const char *name) { return lib_sym(loaded, name); }
 
 int main(int argc, char **argv) {
+    if (argc > 2 && !strcmp(argv[1], "--resources")) {
+        resource_location = argv[2];
+        argv[2] = argv[0];
+        argv += 2;
+        argc -= 2;
+    }
     const char *mode = argc > 1 ? argv[1] : "";
     int is_run = argc == 5 && !strcmp(mode, "run"), is_check = argc >= 6 && !strcmp(mode, "check"),
-        is_matrix = argc == 5 && !strcmp(mode, "matrix");
+        is_matrix = argc >= 5 && !strcmp(mode, "matrix");
     if (!is_run && !is_check && !is_matrix) {
-        fprintf(stderr, "usage: %s run LIBRARY PLAN OUT | %s check LIBRARY GUID VR VR [NAME=VR...] | "
-                        "%s matrix LIBRARY GUID TABLE\n", argv[0], argv[0], argv[0]);
+        fprintf(stderr, "usage: %s [--resources URI] MODE ..., MODE: run LIBRARY PLAN OUT | "
+                        "check LIBRARY GUID VR VR [ROLE=VR | ROLE=NAME=VR...] | "
+                        "matrix LIBRARY GUID TABLE [NAME=VR...]\n", argv[0]);
         return 2;
     }
     loaded = lib_open(argv[2]);
@@ -249,7 +273,7 @@ int main(int argc, char **argv) {
         rc = check(argv[3], (fmi2ValueReference)strtoul(argv[4], NULL, 10),
                    (fmi2ValueReference)strtoul(argv[5], NULL, 10), argc - 6, argv + 6);
     } else {
-        rc = matrix(argv[3], argv[4]);
+        rc = matrix(argv[3], argv[4], argc - 5, argv + 5);
     }
     lib_close(loaded);
     return rc;

@@ -29,6 +29,8 @@ typedef struct { FMU_FUNCTIONS(FMU_FIELD) } FmuFunctions;
 
 /* The functions of the loaded library (fmu_driver.c). */
 extern FmuFunctions api;
+/* The fmuResourceLocation that every fmi2Instantiate passes (main's --resources; NULL without). */
+extern const char *resource_location;
 /* Fills `api` through `sym` (a function of the loaded library by name); reports each missing
  * one on stderr; 1 when all were found. */
 int lookup(void *(*sym)(const char *name));
@@ -44,10 +46,12 @@ extern char errors[16384];      /* the messages of status >= fmi2Error, each end
 extern size_t errors_len;       /* strlen(errors) */
 extern int n_errors;            /* the messages of status >= fmi2Error (stored or not) */
 
-/* The modes; each returns the exit status (check: var_args are the n_var_args NAME=VR). */
+/* The modes; each returns the exit status (check: var_args are the n_var_args ROLE=VR or
+ * ROLE=NAME=VR; matrix: vr_args the n_vr_args NAME=VR that replace the table's). */
 int run(const char *plan_path, const char *out_path);                           /* fmu_driver.c */
 int check(const char *guid, fmi2ValueReference out_a, fmi2ValueReference out_b, /* fmu_checks.c */
           int n_var_args, char **var_args);
-int matrix(const char *guid, const char *table_path);                           /* fmu_matrix.c */
+int matrix(const char *guid, const char *table_path, int n_vr_args,             /* fmu_matrix.c */
+           char **vr_args);
 
 #endif

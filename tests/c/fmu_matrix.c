@@ -1,4 +1,4 @@
-/* fmu_matrix.c: `fmu_driver matrix LIBRARY GUID TABLE`, the FMI 2.0 Co-Simulation
+/* fmu_matrix.c: `fmu_driver matrix LIBRARY GUID TABLE [NAME=VR...]`, the FMI 2.0 Co-Simulation
  * calling-sequence matrix of tests/fmi_call_matrix.rs run against a shipped binary through the
  * C API (fmu_driver.c loads the library and calls `matrix`; the functions and the logger are
  * those of fmu_driver.h, whose record of the messages logged with fmi2Error is what each case
@@ -11,6 +11,9 @@
  *   vr NAME VALUE_REFERENCE        a variable that the calls below pass
  *   FUNCTION STATE ok              fmi2OK, and no message logged with fmi2Error
  *   FUNCTION STATE error TEXT      fmi2Error, and a message logged with fmi2Error contains TEXT
+ * The table's value references are the default FMU's; NAME=VR arguments replace those of the
+ * `vr` lines of the same NAME (a slot build: NAME a0 is its vehicle[1].a0, and so on; the
+ * expected outcomes name no variable, so they hold for every build).
  *
  * Each case, as `run_case` in tests/fmi_call_matrix.rs: a fresh instance; an FMU state taken
  * right after instantiation and serialized; the instance driven into STATE (`drive`); FUNCTION
@@ -28,12 +31,18 @@
 
 #include "fmu_driver.h"
 
-/* The variables named in the table's `vr` lines. */
+/* The variables named in the table's `vr` lines, and the NAME=VR arguments that replace them. */
 #define MAX_VARS 32
 static struct { char name[64]; fmi2ValueReference vr; } vars[MAX_VARS];
 static int n_vars = 0;
 static int missing_var = 0;
+static int n_overrides = 0;
+static char **overrides = NULL;
 static fmi2ValueReference vr(const char *name) {
+    size_t len = strlen(name);
+    for (int i = 0; i < n_overrides; i++)
+        if (!strncmp(overrides[i], name, len) && overrides[i][len] == '=')
+            return (fmi2ValueReference)strtoul(overrides[i] + len + 1, NULL, 10);
     for (int i = 0; i < n_vars; i++)
         if (!strcmp(vars[i].name, name)) return vars[i].vr;
     fprintf(stderr, "fmu_matrix: the table has no 'vr %s'\n", name);
@@ -142,7 +151,7 @@ static void run_case(const char *guid, const char *name, const char *state, int 
                      const char *text, char *why, size_t cap) {
     why[0] = '\0';
     Ctx x = { NULL, NULL, NULL, NULL, 0 };
-    x.c = api.fmi2Instantiate("matrix", fmi2CoSimulation, guid, NULL, &callbacks, fmi2False, fmi2False);
+    x.c = api.fmi2Instantiate("matrix", fmi2CoSimulation, guid, resource_location, &callbacks, fmi2False, fmi2False);
     if (!x.c) { problem(why, cap, "fmi2Instantiate returned NULL"); return; }
     if (api.fmi2GetFMUstate(x.c, &x.state) != fmi2OK || api.fmi2SerializedFMUstateSize(x.c, x.state, &x.n) != fmi2OK ||
         !(x.bytes = malloc(x.n)) || api.fmi2SerializeFMUstate(x.c, x.state, x.bytes, x.n) != fmi2OK)
@@ -180,8 +189,10 @@ static void run_case(const char *guid, const char *name, const char *state, int 
 }
 
 /* The matrix. */
-int matrix(const char *guid, const char *table_path) {
+int matrix(const char *guid, const char *table_path, int n_vr_args, char **vr_args) {
     quiet = 1; /* the refused calls log on purpose */
+    n_overrides = n_vr_args;
+    overrides = vr_args;
     FILE *table = fopen(table_path, "r");
     if (!table) { fprintf(stderr, "fmu_matrix: cannot open %s\n", table_path); return 2; }
     static char line[4096], why[8192];
