@@ -4,15 +4,17 @@
   the FMU with the FMI Library, FMIL), fixed-step algorithm, time in integer nanoseconds;
 - Ecos (package ecospy; it loads the FMU with fmi4c), fixed-step algorithm.
 
-Both are driven the same way: the FMU's start values, a0 set to its value at t = 0 as an initial
-value, then one communication step at a time from Python; before the step that starts at t_n,
-a0 is set to its value at t_n when that differs from the one in force (libcosim: an override
-manipulator, Ecos: `set_real`). After every step all outputs are read (libcosim: a last-value
+Both are driven the same way: the FMU's start values, each input (the default FMU's a0, a slot
+build's vehicle[k].a0) set to its value at t = 0 as an initial value, then one communication
+step at a time from Python; before the step that starts at t_n, an input is set to its value
+at t_n when that differs from the one in force (libcosim: an override manipulator, Ecos:
+`set_real`). After every step all outputs are read (libcosim: a last-value
 observer; Ecos: `get_real`). The result is a numpy structured array with a `time` column and
 one column per output, like fmpy's `simulate_fmu` result, without fmpy's row at t = 0.
 
-The tests run each master in a child process (`python importers_support.py MASTER FMU CASE
-OUT.npz`, see `main`): an FMU error inside libcosim ends in std::terminate (the process aborts),
+What runs: a paper case (vbi.cases, scenarios/*.toml) on the default FMU, or a run of RUNS
+(here: two vehicles in a slot build). The tests run each master in a child process (`python
+importers_support.py MASTER FMU RUN OUT.npz`, see `main`): an FMU error inside libcosim ends in std::terminate (the process aborts),
 and that must fail one test, not take the pytest session down. The child also gives each
 master's log (its C++ loggers write to file descriptors 1 and 2) to the test as plain text.
 Each master is imported inside its run function, so that a missing package or system library
@@ -52,6 +54,72 @@ def piecewise_constant(table: np.ndarray, name: str = "a0"):
     return value
 
 
+def inputs_of(table: np.ndarray) -> dict:
+    """{input name: piecewise_constant f(t)} of every column of an fmpy input table but time."""
+    return {name: piecewise_constant(table, name) for name in table.dtype.names if name != "time"}
+
+
+class SlotRun:
+    """A run of a slot build (scripts/build_fmu.py --vehicles N ...) with the interface of a
+    vbi.cases.Case that the runners use (name, t_end, start_values(), input_table()): start
+    values by name, and each input vehicle[k].a0 piecewise constant, switched at given times
+    (the slots not named keep a0 = 0)."""
+
+    def __init__(self, name: str, t_end: float, start: dict, switches: dict, slots: int):
+        self.name, self.t_end, self._start, self.slots = name, t_end, dict(start), slots
+        self.switches = switches  # {input: [(from time, value), ...]}, the first at t = 0
+
+    def start_values(self) -> dict:
+        return dict(self._start)
+
+    def input_table(self) -> np.ndarray:
+        """fmpy's input table: every switch a duplicated time point (fmpy applies the
+        right-hand value from that time on), one column per slot's vehicle[k].a0."""
+        names = [f"vehicle[{k}].a0" for k in range(1, self.slots + 1)]
+        times = sorted({t for sw in self.switches.values() for t, _ in sw if t > 0.0})
+
+        def at(name: str, t: float, right: bool) -> float:
+            value = 0.0
+            for t_k, v in self.switches.get(name, [(0.0, 0.0)]):
+                if t_k < t or (right and t_k == t):
+                    value = v
+            return value
+
+        rows = [(0.0, [at(n, 0.0, True) for n in names])]
+        for t in times:
+            rows += [(t, [at(n, t, False) for n in names]), (t, [at(n, t, True) for n in names])]
+        end = max(self.t_end, times[-1] if times else 0.0) + 1.0
+        rows.append((end, rows[-1][1]))
+        table = np.zeros(len(rows), dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
+        for i, (t, values) in enumerate(rows):
+            table[i] = (t, *values)
+        return table
+
+
+# Two two-axle vehicles in slots 1 and 2 of a 3-slot build (slot 3 empty), each with its own x0,
+# v0 and a0: slot 1 starts on the deck at x = 25 m, 30 m/s, and brakes at 4 m/s2 from t = 0.5 s
+# (102.5 m, 20 m/s at 3 s); slot 2 enters the deck at t = 0 at 25 m/s and accelerates at
+# 1.5 m/s2 from t = 0.25 s (80.7 m, 29.125 m/s at 3 s). The deck (3 spans of 40 m) carries
+# the two of them together throughout.
+TWO_VEHICLES = SlotRun(
+    "two_vehicles", 3.0,
+    {"vehicle[1].kind": "two_axle", "vehicle[2].kind": "two_axle", "vehicle[3].kind": "none",
+     "vehicle[1].x0": 25.0, "vehicle[1].v0": 30.0, "vehicle[2].x0": 0.0,
+     "vehicle[2].v0": 25.0},
+    {"vehicle[1].a0": [(0.0, 0.0), (0.5, -4.0)], "vehicle[2].a0": [(0.0, 0.0), (0.25, 1.5)]},
+    slots=3)
+RUNS = {TWO_VEHICLES.name: TWO_VEHICLES}
+
+
+def run_named(name: str):
+    """The run `name`: one of RUNS, else the paper case of that name (vbi.cases)."""
+    if name in RUNS:
+        return RUNS[name]
+    from vbi import cases as vbi_cases
+
+    return vbi_cases.CASES[name]
+
+
 def step_count(stop_time: float, h: float) -> int:
     """The number of whole steps of h that fit in [0, stop_time]: the last grid point at or
     before stop_time (a fixed-step master cannot land on a stop time off its grid)."""
@@ -79,10 +147,11 @@ def _as_table(times: list[float], rows: list[list[float]], outputs: list[str]) -
 
 
 # --- libcosim ----------------------------------------------------------------------------------
-def run_libcosim(fmu_path, model_description, start_values: dict, a0_of, n_steps: int,
-                 h_ns: int = 1_000_000, input_name: str = "a0", log_level: str = "WARNING"):
-    """The FMU in a libcosim execution with a fixed step of h_ns nanoseconds, n_steps steps;
-    libcosim logs (to stdout) from log_level up, the FMU's own messages included.
+def run_libcosim(fmu_path, model_description, start_values: dict, inputs: dict, n_steps: int,
+                 h_ns: int = 1_000_000, log_level: str = "WARNING"):
+    """The FMU in a libcosim execution with a fixed step of h_ns nanoseconds, n_steps steps,
+    each input of `inputs` ({name: f(t)}) set as the module docstring says; libcosim logs (to
+    stdout) from log_level up, the FMU's own messages included.
     Returns (table, info): info has the variables libcosim read from the modelDescription
     ({name: (value reference, causality)}) and the values of the start-value variables that
     libcosim's observer reports after the first step."""
@@ -102,7 +171,6 @@ def run_libcosim(fmu_path, model_description, start_values: dict, a0_of, n_steps
                  for v in execution.slave_variables(index)}
     outputs = [n for n, (_, c) in variables.items() if c == "OUTPUT"]
     out_vrs = [variables[n][0] for n in outputs]
-    vr_in = variables[input_name][0]
 
     observer = CosimObserver.create_last_value()
     assert execution.add_observer(observer=observer)
@@ -113,16 +181,19 @@ def run_libcosim(fmu_path, model_description, start_values: dict, a0_of, n_steps
                "Boolean": execution.boolean_initial_value, "String": execution.string_initial_value}
     for name, kind, value in _start_value_setters(model_description, start_values):
         assert setters[kind](index, variables[name][0], value), f"libcosim: initial value {name}"
-    a0 = a0_of(0.0)
-    assert execution.real_initial_value(index, vr_in, a0)
+    held = {name: f(0.0) for name, f in inputs.items()}
+    for name, value in held.items():
+        assert execution.real_initial_value(index, variables[name][0], value), name
 
     times, rows, readback = [], [], {}
     for n in range(n_steps):
         t_n = n * h_ns / 1e9  # libcosim's own conversion of its nanosecond time points
-        a_n = a0_of(t_n)
-        if a_n != a0:
-            assert manipulator.slave_real_values(index, [vr_in], [a_n]), "libcosim: override a0"
-            a0 = a_n
+        for name, f in inputs.items():
+            value = f(t_n)
+            if value != held[name]:
+                assert manipulator.slave_real_values(index, [variables[name][0]], [value]), \
+                    f"libcosim: override {name}"
+                held[name] = value
         assert execution.step(), f"libcosim: step {n} failed"
         times.append(execution.status().current_time / 1e9)
         rows.append(observer.last_real_values(index, out_vrs))
@@ -138,10 +209,11 @@ def run_libcosim(fmu_path, model_description, start_values: dict, a0_of, n_steps
 
 
 # --- Ecos --------------------------------------------------------------------------------------
-def run_ecos(fmu_path, model_description, start_values: dict, a0_of, n_steps: int,
-             h: float = 1e-3, input_name: str = "a0", log_level: str = "debug"):
-    """The FMU in an Ecos simulation with a fixed step h, n_steps steps; Ecos logs (to stdout)
-    from log_level up (trace, debug, info, warn, err, off). Ecos 0.7.2 does not act on an FMI
+def run_ecos(fmu_path, model_description, start_values: dict, inputs: dict, n_steps: int,
+             h: float = 1e-3, log_level: str = "debug"):
+    """The FMU in an Ecos simulation with a fixed step h, n_steps steps, each input of `inputs`
+    ({name: f(t)}) set as the module docstring says; Ecos logs (to stdout) from log_level up
+    (trace, debug, info, warn, err, off). Ecos 0.7.2 does not act on an FMI
     status: an fmi2Error of the FMU only shows as a *debug* line "[...] fmi2Error <message>" and
     the run goes on (init returns true, get_real returns stale values), hence "debug" by
     default, so that the caller can look for fmi2Warning/fmi2Error in the log.
@@ -154,8 +226,9 @@ def run_ecos(fmu_path, model_description, start_values: dict, a0_of, n_steps: in
     ident = {n: f"{INSTANCE}::{n}" for n in outputs}
     params = {f"{INSTANCE}::{name}": value
               for name, _, value in _start_value_setters(model_description, start_values)}
-    a0 = a0_of(0.0)
-    params[f"{INSTANCE}::{input_name}"] = float(a0)
+    held = {name: f(0.0) for name, f in inputs.items()}
+    for name, value in held.items():
+        params[f"{INSTANCE}::{name}"] = float(value)
 
     times, rows, readback = [], [], {}
     with EcosSimulationStructure() as structure:
@@ -168,10 +241,11 @@ def run_ecos(fmu_path, model_description, start_values: dict, a0_of, n_steps: in
                     readback[name] = sim.get_real(f"{INSTANCE}::{name}")
             for n in range(n_steps):
                 t_n = sim.get_time()
-                a_n = a0_of(t_n)
-                if a_n != a0:
-                    sim.set_real(f"{INSTANCE}::{input_name}", a_n)
-                    a0 = a_n
+                for name, f in inputs.items():
+                    value = f(t_n)
+                    if value != held[name]:
+                        sim.set_real(f"{INSTANCE}::{name}", value)
+                        held[name] = value
                 times.append(sim.step(1))
                 rows.append([sim.get_real(ident[name]) for name in outputs])
             sim.terminate()
@@ -205,19 +279,24 @@ def worst(stats: dict) -> tuple[str, float]:
 
 
 # --- the same FMI calls through fmpy's FMU2Slave ------------------------------------------------
-def replay(model_description, unzipdir, start_values: dict, a0_of, points, steps,
+def replay(model_description, unzipdir, start_values: dict, inputs, points, steps,
            outputs: list[str]) -> np.ndarray:
-    """The FMU driven call by call (vbi.fmu.Slave: setReal start values, setupExperiment,
-    enter/exitInitializationMode, then per step setReal(a0), doStep(points[n], steps[n]),
-    getReal): the outputs after each step, columns in the order of `outputs`."""
+    """The FMU driven call by call (vbi.fmu.Slave: set start values, setupExperiment,
+    enter/exitInitializationMode, then per step setReal of each input, doStep(points[n],
+    steps[n]), getReal): the outputs after each step, columns in the order of `outputs`.
+    `inputs`: {name: f(t)}, or f(t) alone for the default FMU's a0."""
     from vbi.fmu import Model, Slave
 
+    if callable(inputs):
+        inputs = {"a0": inputs}
     with Slave(Model(unzipdir, unzipdir=unzipdir), "replay") as inst:
         inst.initialize(start_values)
         vrs = [inst.vr[n] for n in outputs]
         rows = []
         for t, h in zip(points, steps):
-            inst.step_from(t, h, a0_of(t))
+            for name, f in inputs.items():
+                inst.fmu.setReal([inst.vr[name]], [float(f(t))])
+            inst.fmu.doStep(currentCommunicationPoint=float(t), communicationStepSize=float(h))
             rows.append(inst.fmu.getReal(vrs))
     return np.asarray(rows, dtype=np.float64)
 
@@ -227,30 +306,29 @@ RUNNERS = {"libcosim": run_libcosim, "ecos": run_ecos}
 
 
 def main(argv: list[str]) -> int:
-    """python importers_support.py {libcosim,ecos} FMU CASE OUT.npz [--h 0.001]: runs the
-    validation case CASE (vbi.cases, from scenarios/CASE.toml) in the master, 1 ms steps to the last grid point
-    at or before the case's end, and saves the table and the info (JSON) to OUT.npz."""
+    """python importers_support.py {libcosim,ecos} FMU RUN OUT.npz [--h 0.001]: runs RUN (one
+    of RUNS, or the validation case of that name: vbi.cases, from scenarios/RUN.toml) in the
+    master, 1 ms steps to the last grid point at or before its end, and saves the table and the
+    info (JSON) to OUT.npz."""
     ap = argparse.ArgumentParser(description=main.__doc__.split(":")[0])
     ap.add_argument("master", choices=sorted(RUNNERS))
     ap.add_argument("fmu", type=Path)
-    ap.add_argument("case")
+    ap.add_argument("run")
     ap.add_argument("out", type=Path)
     ap.add_argument("--h", type=float, default=1e-3, help="communication step (s)")
     args = ap.parse_args(argv)
 
     from fmpy import read_model_description
 
-    from vbi import cases as vbi_cases
-
-    case = vbi_cases.CASES[args.case]
+    case = run_named(args.run)
     md = read_model_description(str(args.fmu), validate=False)
-    a0_of = piecewise_constant(case.input_table())
+    inputs = inputs_of(case.input_table())
     n = step_count(case.t_end, args.h)
     if args.master == "libcosim":
-        table, info = run_libcosim(args.fmu, md, case.start_values(), a0_of, n,
+        table, info = run_libcosim(args.fmu, md, case.start_values(), inputs, n,
                                    h_ns=round(args.h * 1e9))
     else:
-        table, info = run_ecos(args.fmu, md, case.start_values(), a0_of, n, h=args.h)
+        table, info = run_ecos(args.fmu, md, case.start_values(), inputs, n, h=args.h)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     np.savez(args.out, table=table, info=json.dumps(info))
     return 0

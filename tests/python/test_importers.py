@@ -20,6 +20,14 @@ proves it: the FMU driven call by call through FMU2Slave with a master's own (t,
 equals that master's result bit for bit. A one-step lag of the a0 switch instead would differ
 by >= 8.8e-5 of every channel's peak (test_tolerance_detects_a_one_step_input_lag).
 
+A slot build (conftest's slot_fmu_path, 3 vehicle slots, 5 sensors) goes through the same
+comparison and log check with importers_support.TWO_VEHICLES: two two-axle vehicles with their
+own x0, v0 and a0 schedules on the deck together, 3 s in 1 ms steps; there the masters pass the
+FMU its resources folder, from which it reads the build (resources/build.toml). The same rule
+holds and the same tolerances: measured libcosim 9.4e-11 and Ecos 7.3e-11 of a channel's peak
+(docs/importers.md), each again its own (t, h) replayed bit for bit. `fmutool -check` passes on
+both FMUs.
+
 Nothing is skipped: a missing package or system library (libtbb12 for ecospy, installed by
 scripts/install_system_deps.sh) fails with its ImportError / OSError.
 """
@@ -35,15 +43,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fmpy import extract, read_model_description, simulate_fmu
+
 import importers_support as S
 from vbi import cases as vbi_cases
 
 CASE = "ex2_case3"
+SLOT_RUN = S.TWO_VEHICLES.name  # on the slot build (conftest.slot_fmu_path)
 H = 1e-3
 
 # max |difference| / peak over all channels, against the fmpy run. Measured (docs/importers.md):
 # libcosim 6.1e-11 (sensor[3].a), Ecos 2.4e-9 (sensor[4].a); the tolerances leave a factor 4
 # to 16, and stay 1e4 below what a one-step input lag does (8.8e-5 on the least moved channel).
+# The slot build's two vehicles: libcosim 9.4e-11, Ecos 7.3e-11 (both sensor[2].a).
 TOL = {"libcosim": 1e-9, "ecos": 1e-8}
 
 # What a master writes at or above WARNING level: libcosim "[warning]", "[error]", "[fatal]"
@@ -72,43 +84,70 @@ def n_steps(case):
 
 
 @pytest.fixture(scope="module")
-def importer_runs(fmu_path, tmp_path_factory):
-    """run(name) -> (table, info, log text) of ex2 case 3 in master `name`, run once, in a child
-    process (importers_support.main): an FMU error inside libcosim aborts its process."""
+def slot_run():
+    return S.TWO_VEHICLES
+
+
+@pytest.fixture(scope="module")
+def slot_md(slot_fmu_path):
+    return read_model_description(str(slot_fmu_path), validate=False)
+
+
+@pytest.fixture(scope="module")
+def slot_unzipdir(slot_fmu_path, tmp_path_factory) -> str:
+    return extract(str(slot_fmu_path), unzipdir=str(tmp_path_factory.mktemp("slot_unzipped")))
+
+
+@pytest.fixture(scope="module")
+def slot_fmpy_run(slot_unzipdir, slot_md, slot_run):
+    """fmpy's run of TWO_VEHICLES on the slot build, as run_case runs a paper case."""
+    return simulate_fmu(slot_unzipdir, model_description=slot_md, fmi_type="CoSimulation",
+                        start_time=0.0, stop_time=slot_run.t_end, input=slot_run.input_table(),
+                        output_interval=H, start_values=slot_run.start_values())
+
+
+@pytest.fixture(scope="module")
+def importer_runs(fmu_path, request, tmp_path_factory):
+    """run(name, what=CASE) -> (table, info, log text) of `what` in master `name` (the paper
+    case CASE on the default FMU, SLOT_RUN on the slot build), run once, in a child process
+    (importers_support.main): an FMU error inside libcosim aborts its process."""
     cache: dict = {}
 
-    def run(name: str):
-        if name not in cache:
-            out = tmp_path_factory.mktemp(name) / "run.npz"
+    def run(name: str, what: str = CASE):
+        if (name, what) not in cache:
+            fmu = request.getfixturevalue("slot_fmu_path") if what in S.RUNS else fmu_path
+            out = tmp_path_factory.mktemp(f"{name}_{what}") / "run.npz"
             proc = subprocess.run(
-                [sys.executable, S.__file__, name, str(fmu_path), CASE, str(out)],
+                [sys.executable, S.__file__, name, str(fmu), what, str(out)],
                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=600)
             hint = ("\n(libtbb.so.12 is Debian's libtbb12: bash scripts/install_system_deps.sh)"
                     if "libtbb" in proc.stdout else "")
             assert proc.returncode == 0, \
                 f"{name} run failed (exit {proc.returncode}):\n{proc.stdout}{hint}"
             table, info = S.load(out)
-            cache[name] = (table, info, proc.stdout)
-        return cache[name]
+            cache[(name, what)] = (table, info, proc.stdout)
+        return cache[(name, what)]
 
     return run
 
 
-@pytest.mark.parametrize("importer", ["libcosim", "ecos"])
-def test_ex2_case3_matches_fmpy(importer, importer_runs, run_case, model_description, case,
-                                n_steps):
-    table, info, log = importer_runs(importer)
-    ref = run_case(CASE)
-    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+def assert_matches_fmpy(importer, table, info, log, ref, md, start_values, n_steps,
+                        vehicles: list[str], v_tol: float = 1e-12):
+    """The master's run `table` (info, log: importer_runs') against fmpy's `ref`, the
+    tolerances and log rule of the module docstring; `vehicles`: the prefixes of the vehicles'
+    averaged-motion outputs (vehicle.v, vehicle.a; vehicle[k].v, ...), whose speed may differ
+    by v_tol (m/s) at most: the rounding of v += a0 h summed over the steps."""
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    kind = {v.name: v.type for v in md.modelVariables}
 
     # the master saw the start values and ran the whole grid
-    assert info["readback"] == {"vehicle.v0": case.v0}
+    assert info["readback"] == {n: float(x) for n, x in start_values.items() if kind[n] == "Real"}
     assert len(table) == n_steps
     np.testing.assert_allclose(table["time"], np.arange(1, n_steps + 1) * H, rtol=0, atol=1e-11)
     if importer == "libcosim":
         # libcosim read the same outputs, with the same value references, from modelDescription
         seen = {n: vr for n, (vr, c) in info["variables"].items() if c == "OUTPUT"}
-        assert seen == {v.name: v.valueReference for v in model_description.modelVariables
+        assert seen == {v.name: v.valueReference for v in md.modelVariables
                         if v.causality == "output"}
     assert list(table.dtype.names[1:]) == outputs
 
@@ -123,7 +162,9 @@ def test_ex2_case3_matches_fmpy(importer, importer_runs, run_case, model_descrip
            for c in outputs if rel[c] > TOL[importer]]
     assert not bad, f"{importer} against fmpy, tolerance {TOL[importer]:.0e}:\n" + "\n".join(bad)
     # the averaged motion: the a0 switch is in the same step (a lag would move v by 0.005 m/s)
-    assert stats["vehicle.v"][0] <= 1e-12 and stats["vehicle.a"][0] == 0.0
+    for vehicle in vehicles:
+        print(f"{importer}: {vehicle}.v max |diff| {stats[f'{vehicle}.v'][0]:.2e} m/s")
+        assert stats[f"{vehicle}.v"][0] <= v_tol and stats[f"{vehicle}.a"][0] == 0.0, vehicle
 
     # neither the master nor the FMU (whose messages the master logs) warned about anything
     alarms = [line for line in log.splitlines() if ALARM.search(line)]
@@ -131,12 +172,52 @@ def test_ex2_case3_matches_fmpy(importer, importer_runs, run_case, model_descrip
 
 
 @pytest.mark.parametrize("importer", ["libcosim", "ecos"])
-def test_difference_is_the_step_size_rounding(importer, importer_runs, model_description,
-                                              unzipdir, case, a0_of, n_steps):
+def test_ex2_case3_matches_fmpy(importer, importer_runs, run_case, model_description, case,
+                                n_steps):
+    table, info, log = importer_runs(importer)
+    assert_matches_fmpy(importer, table, info, log, run_case(CASE), model_description,
+                        case.start_values(), n_steps, ["vehicle"])
+    assert case.start_values() == {"vehicle.v0": case.v0}
+
+
+@pytest.mark.parametrize("importer", ["libcosim", "ecos"])
+def test_slot_build_two_vehicles_match_fmpy(importer, importer_runs, slot_fmpy_run, slot_md,
+                                            slot_run):
+    """The slot build in the master: its own variables and value references, the two
+    vehicles' inputs and String start values (vehicle[k].kind), and the build read from the
+    resources folder that the master hands over (else fmi2Instantiate refuses the GUID)."""
+    table, info, log = importer_runs(importer, SLOT_RUN)
+    n_steps = S.step_count(slot_run.t_end, H)
+    assert n_steps == 3000
+    # The speeds may differ by one ulp of the top speed per step at most (the rounding of
+    # v += a0 h summed over the run, 1.1e-11 m/s; Ecos measured 1.8e-12 m/s, 2500 steps of
+    # braking): a one-step lag of an a0 switch would move v by 0.004 m/s.
+    assert_matches_fmpy(importer, table, info, log, slot_fmpy_run, slot_md,
+                        slot_run.start_values(), n_steps, ["vehicle[1]", "vehicle[2]"],
+                        v_tol=n_steps * np.spacing(30.0))
+    # both vehicles ran their own schedule, on the deck together
+    assert table["vehicle[1].v"][-1] == pytest.approx(20.0, abs=1e-9)  # 30 - 4 * 2.5
+    assert table["vehicle[2].v"][-1] == pytest.approx(29.125, abs=1e-9)  # 25 + 1.5 * 2.75
+    assert np.all(table["vehicle[3].x"] == 0.0)  # the empty slot
+    late = table["time"] >= 2.0
+    for k in (1, 2):
+        load = np.mean(table[f"vehicle[{k}].axle[1].R"][late] + table[f"vehicle[{k}].axle[2].R"][late])
+        assert load == pytest.approx(20e3 * 9.81, rel=0.02), k  # its weight on the deck
+
+
+@pytest.mark.parametrize("what", [CASE, SLOT_RUN])
+@pytest.mark.parametrize("importer", ["libcosim", "ecos"])
+def test_difference_is_the_step_size_rounding(importer, what, importer_runs, request):
     """The importer's result equals, bit for bit, the FMU driven through fmpy's FMU2Slave with
     that importer's own communication points and step sizes: what is left against the fmpy
-    run comes from the last bits of h only, not from how the master sets inputs or parameters."""
-    table, _, _ = importer_runs(importer)
+    run comes from the last bits of h only, not from how the master sets inputs or parameters
+    (the default FMU's ex2 case 3, and the slot build's two vehicles)."""
+    table, _, _ = importer_runs(importer, what)
+    slot = what in S.RUNS
+    md = request.getfixturevalue("slot_md" if slot else "model_description")
+    unzipped = request.getfixturevalue("slot_unzipdir" if slot else "unzipdir")
+    run = S.run_named(what)
+    n_steps = S.step_count(run.t_end, H)
     ends = table["time"]
     points = np.concatenate([[0.0], ends[:-1]])
     if importer == "libcosim":
@@ -144,8 +225,8 @@ def test_difference_is_the_step_size_rounding(importer, importer_runs, model_des
     else:
         steps = np.full(n_steps, H)  # Ecos hands over its step size as it is; t accumulates
     outputs = list(table.dtype.names[1:])
-    rows = S.replay(model_description, unzipdir, case.start_values(), a0_of, points, steps,
-                    outputs)
+    rows = S.replay(md, unzipped, run.start_values(), S.inputs_of(run.input_table()), points,
+                    steps, outputs)
     differ = [c for j, c in enumerate(outputs) if not np.array_equal(rows[:, j], table[c])]
     assert not differ, f"{importer} differs from its (t, h) replayed through FMU2Slave: {differ}"
 
@@ -194,8 +275,9 @@ def fmutool_check(fmu: Path) -> tuple[int, list[tuple[str, str]], str]:
     return proc.returncode, records, text
 
 
-def test_fmutool_check_finds_nothing(fmu_path):
-    code, records, text = fmutool_check(fmu_path)
+@pytest.mark.parametrize("fmu", ["fmu_path", "slot_fmu_path"])
+def test_fmutool_check_finds_nothing(fmu, request):
+    code, records, text = fmutool_check(request.getfixturevalue(fmu))
     findings = [r for r in records if r[0] not in ("DEBUG", "INFO")]
     assert code == 0 and not findings, f"fmutool -check, exit {code}:\n{text}"
     messages = [m for _, m in records]
