@@ -20,6 +20,16 @@ win64 under Wine.
   tests/c/call_matrix.txt, which tests/fmi_call_matrix.rs writes from the standard's table
   (tests/fmi_support/standard.rs) and checks to be up to date; so the expected outcomes have
   one source, and the Rust matrix runs the same expectations on the native library.
+- The same on the slot build that the session packs (conftest's slot_fmu_path, 3 vehicle
+  slots, 5 sensors, the default FMU's three binaries): the matrix and the checks on each of its
+  binaries, and a short run of two vehicles (importers_support.TWO_VEHICLES, its first 0.6 s in
+  1 ms steps) replayed on each against fmpy with the same tolerance. A slot build reads its
+  build from resources/build.toml, so the driver passes fmuResourceLocation (`--resources`):
+  the `file:` URI of the unpacked resources folder, whose name has a space (%20 in the URI);
+  for Wine the URI of the same folder on drive Z: (file:///Z:/...), which Wine maps to the
+  Unix root. The checks and the matrix address the default FMU's names; on a slot build slot 1
+  stands for the default vehicle (`vehicle.m1` is `vehicle[1].m1`, `a0` is `vehicle[1].a0`;
+  see `roles`), with the value references of the build's modelDescription.
 - Packaging: no debug info in any binary; the DLL imports only DLLs that Windows itself has
   (nothing of MinGW to ship); the Wine shim is not in the FMU.
 
@@ -32,12 +42,15 @@ import os
 import shutil
 import struct
 import subprocess
+import urllib.parse
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 
+import importers_support as S
 from conftest import ROOT
 
 import vbi.fmu  # noqa: E402
@@ -84,20 +97,109 @@ def need(tool: str) -> str:
     return path
 
 
-@pytest.fixture(scope="session")
-def fmu_binaries(fmu_path, tmp_path_factory) -> dict[str, Path]:
-    """folder -> the binary extracted from the built FMU, each in a folder of its own."""
+def extract_binaries(fmu: Path, tmp_path_factory, tag: str = "") -> dict[str, Path]:
+    """folder -> the binary extracted from `fmu`, each in a folder of its own."""
     out = {}
-    with zipfile.ZipFile(fmu_path) as zf:
+    with zipfile.ZipFile(fmu) as zf:
         for folder, (_, _, suffix, _) in PLATFORMS.items():
             name = f"binaries/{folder}/VehicleBridge{suffix}"
             if name not in zf.namelist():
-                pytest.fail(f"{name} is not in the FMU: build it with "
+                pytest.fail(f"{name} is not in {fmu.name}: build it with "
                             "`python3 scripts/build_fmu.py --platforms all`")
-            d = tmp_path_factory.mktemp(folder)
+            d = tmp_path_factory.mktemp(tag + folder)
             (d / f"VehicleBridge{suffix}").write_bytes(zf.read(name))
             out[folder] = d / f"VehicleBridge{suffix}"
     return out
+
+
+@pytest.fixture(scope="session")
+def fmu_binaries(fmu_path, tmp_path_factory) -> dict[str, Path]:
+    return extract_binaries(fmu_path, tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def slot_binaries(slot_fmu_path, drivers, tmp_path_factory) -> dict[str, Path]:
+    """folder -> the slot build's binary, each in a folder of its own with a copy of the
+    driver compiled for it (and the Wine shim)."""
+    out = extract_binaries(slot_fmu_path, tmp_path_factory, "slot_")
+    for folder, lib in out.items():
+        for f in drivers[folder].parent.iterdir():
+            if f.name.startswith("fmu_driver") or f.name == f"{SHIM}.dll":
+                shutil.copy2(f, lib.parent / f.name)
+    return out
+
+
+@pytest.fixture(scope="session")
+def slot_resources(slot_fmu_path, tmp_path_factory) -> Path:
+    """The slot build's resources/ unpacked into a folder whose name has a space."""
+    folder = tmp_path_factory.mktemp("slot_fmu") / "unpacked resources"
+    with zipfile.ZipFile(slot_fmu_path) as zf:
+        for name in zf.namelist():
+            if name.startswith("resources/") and not name.endswith("/"):
+                target = folder / name[len("resources/"):]
+                target.parent.mkdir(parents=True, exist_ok=True)
+                target.write_bytes(zf.read(name))
+    assert (folder / "build.toml").is_file()
+    return folder
+
+
+def resource_uri(folder: str, path: Path) -> str:
+    """fmuResourceLocation of `path` for the binary of `folder`: file:///tmp/a%20b; under Wine
+    the same folder on drive Z: (Wine's Z: is the Unix root), file:///Z:/tmp/a%20b."""
+    drive = "/Z:" if folder == "win64" else ""
+    return "file://" + drive + urllib.parse.quote(str(path.resolve()))
+
+
+@pytest.fixture(scope="session")
+def slot_md(slot_fmu_path):
+    return read_model_description(str(slot_fmu_path), validate=False)
+
+
+def roles(md) -> dict[str, tuple[str, int]]:
+    """role -> (name, value reference) of the variables that fmu_driver check and matrix use,
+    addressed by the default FMU's names: every variable under its own name; in a slot build
+    (no `a0`) slot 1 stands for the default vehicle as well, `vehicle.<q>` for `vehicle[1].<q>`
+    and `a0` for `vehicle[1].a0`."""
+    out = {v.name: (v.name, v.valueReference) for v in md.modelVariables}
+    if "a0" not in out:
+        for v in md.modelVariables:
+            if v.name.startswith("vehicle[1]."):
+                q = v.name[len("vehicle[1]."):]
+                out["a0" if q == "a0" else f"vehicle.{q}"] = (v.name, v.valueReference)
+    return out
+
+
+def check_args(md) -> list[str]:
+    """`fmu_driver check`'s arguments after the GUID: two outputs (the body's vertical motion,
+    a deck sensor), then ROLE=VR, or ROLE=NAME=VR where the role is another variable."""
+    r = roles(md)
+    body = r["vehicle.v3"] if "vehicle.v3" in r else r["vehicle.body.w"]
+    return [str(body[1]), str(r["sensor[2].w"][1]),
+            *(f"{role}={vr}" if role == name else f"{role}={name}={vr}"
+              for role, (name, vr) in r.items())]
+
+
+def matrix_args(md) -> list[str]:
+    """`fmu_driver matrix`'s NAME=VR arguments: the value references of the build's
+    modelDescription for the names of the table's `vr` lines."""
+    r = roles(md)
+    names = [line.split()[1] for line in CALL_MATRIX.read_text().splitlines()
+             if line.startswith("vr ")]
+    assert names, f"{CALL_MATRIX} has no vr lines"
+    return [f"{name}={r[name][1]}" for name in names]
+
+
+@pytest.fixture(scope="session")
+def build_under_test(request):
+    """build -> (binaries, model description, resource location of a folder or None)."""
+    def get(build: str):
+        if build == "default":
+            return (request.getfixturevalue("fmu_binaries"),
+                    request.getfixturevalue("model_description"), lambda folder: None)
+        res = request.getfixturevalue("slot_resources")
+        return (request.getfixturevalue("slot_binaries"), request.getfixturevalue("slot_md"),
+                lambda folder: resource_uri(folder, res))
+    return get
 
 
 @pytest.fixture(scope="session")
@@ -134,13 +236,17 @@ def drivers(fmu_binaries) -> dict[str, Path]:
 
 
 def run_driver(folder: str, drivers, fmu_binaries, wine_env, args: list[str],
-               timeout: float = 900) -> subprocess.CompletedProcess:
-    exe, lib = drivers[folder], fmu_binaries[folder]
+               timeout: float = 900, resources: str | None = None) -> subprocess.CompletedProcess:
+    """fmu_driver MODE LIBRARY ARGS... (args: [MODE, ARGS...]) on the binary of `folder`, with
+    the copy of the driver next to it; `resources`: the driver's --resources URI."""
+    lib = fmu_binaries[folder]
+    exe = lib.parent / drivers[folder].name
     runner = PLATFORMS[folder][3]
     env = wine_env if folder == "win64" else None
+    option = ["--resources", resources] if resources else []
     # Run from the binaries' folder with relative names: the same for Linux and Wine paths.
-    return subprocess.run([*runner, f"./{exe.name}", args[0], f"./{lib.name}", *args[1:]],
-                          cwd=exe.parent, env=env, capture_output=True, text=True,
+    return subprocess.run([*runner, f"./{exe.name}", *option, args[0], f"./{lib.name}",
+                           *args[1:]], cwd=exe.parent, env=env, capture_output=True, text=True,
                           timeout=timeout)
 
 
@@ -219,7 +325,12 @@ def test_paper_case_on_every_binary(case, folder, fmpy_runs, drivers, fmu_binari
     r = run_driver(folder, drivers, fmu_binaries, wine_env,
                    ["run", str(plan), str(out)])
     assert r.returncode == 0, f"fmu_driver on {folder}: rc {r.returncode}\n{r.stderr}"
-    got = read_outputs(out)
+    assert_replay_matches(case, folder, read_outputs(out), ref, names, capsys)
+
+
+def assert_replay_matches(case: str, folder: str, got, ref, names, capsys):
+    """A plan's outputs on the binary of `folder` against fmpy's (the module docstring's
+    rule: bit for bit natively, each channel within REL_TOL of its peak elsewhere)."""
     assert got.shape == ref.shape, f"{folder}: {got.shape} rows x outputs, fmpy {ref.shape}"
     scale = np.max(np.abs(ref), axis=0)
     scale[scale == 0.0] = 1.0
@@ -237,6 +348,67 @@ def test_paper_case_on_every_binary(case, folder, fmpy_runs, drivers, fmu_binari
     assert not bad, f"{folder}, {case}: max |diff| / peak > {REL_TOL}: " + ", ".join(bad)
 
 
+SLOT_STEPS = 600  # of TWO_VEHICLES, 1 ms each: both vehicles' a0 switches (0.25 s, 0.5 s)
+
+
+@pytest.fixture(scope="session")
+def slot_fmpy_run(slot_fmu_path, tmp_path_factory) -> tuple[Path, np.ndarray, list[str]]:
+    """(plan file, fmpy's outputs after init and every step, output names) of the first
+    SLOT_STEPS steps of TWO_VEHICLES on the slot build: the run drives vbi.fmu.Slave step by
+    step (step_inputs_to, every vehicle[k].a0 set before each step) and writes each call into
+    the plan as it makes it (the inputs but the last as `real` lines, the last with `step`)."""
+    run = S.TWO_VEHICLES
+    model = vbi.fmu.Model(slot_fmu_path)
+    plan_path = tmp_path_factory.mktemp("slot_plan") / f"{run.name}.plan"
+    try:
+        with vbi.fmu.Slave(model, "plan") as inst:
+            plan = [f"guid {model.md.guid}",
+                    f"outputs {len(inst.out_vrs)} " + " ".join(map(str, inst.out_vrs))]
+            start = run.start_values()
+            for name, value in start.items():
+                v = model.var[name]
+                if v.type == "Real":
+                    plan.append(f"real {v.valueReference} {bits(value)}")
+                elif v.type == "String":
+                    assert value and not any(c.isspace() for c in value), value
+                    plan.append(f"string {v.valueReference} {value}")
+                else:
+                    raise NotImplementedError(f"{name}: {v.type} start value")
+            plan.append(f"init {bits(0.0)}")
+            inst.initialize(start)
+            rows = [inst.outputs()]
+            inputs = S.inputs_of(run.input_table())
+            for n in range(SLOT_STEPS):
+                t, t_next = inst.t, (n + 1) * 1e-3
+                values = {name: f(t) for name, f in inputs.items()}
+                *first, last = values
+                plan += [f"real {inst.vr[name]} {bits(values[name])}" for name in first]
+                plan.append(f"step {inst.vr[last]} {bits(t)} {bits(t_next - t)} "
+                            f"{bits(values[last])}")
+                inst.step_inputs_to(t_next, values)
+                rows.append(inst.outputs())
+            names = list(inst.out_names)
+    finally:
+        model.close()
+    plan_path.write_text("\n".join(plan) + "\n")
+    return plan_path, np.array(rows), names
+
+
+@pytest.mark.parametrize("folder", list(PLATFORMS))
+def test_slot_build_run_on_every_binary(folder, slot_fmpy_run, drivers, slot_binaries,
+                                        slot_resources, wine_env, capsys):
+    plan, ref, names = slot_fmpy_run
+    out = plan.parent / f"{plan.stem}.{folder}.out"
+    r = run_driver(folder, drivers, slot_binaries, wine_env, ["run", str(plan), str(out)],
+                   resources=resource_uri(folder, slot_resources))
+    assert r.returncode == 0, f"fmu_driver on {folder}: rc {r.returncode}\n{r.stderr}"
+    got = read_outputs(out)
+    assert_replay_matches(f"slot {plan.stem}", folder, got, ref, names, capsys)
+    # both vehicles are on the deck and load it (the run is not trivially zero)
+    col = {n: j for j, n in enumerate(names)}
+    assert got[-1, col["vehicle[2].x"]] > 5.0 and np.max(np.abs(got[:, col["sensor[1].w"]])) > 0
+
+
 def summary(stdout: str, unit: str) -> tuple[int, int]:
     """(count, failures) from the driver's last line `N <unit>, M failure(s)`."""
     lines = stdout.strip().splitlines()
@@ -246,33 +418,36 @@ def summary(stdout: str, unit: str) -> tuple[int, int]:
     return int(words[0]), int(words[2])
 
 
+@pytest.mark.parametrize("build", ["default", "slot"])
 @pytest.mark.parametrize("folder", list(PLATFORMS))
-def test_call_sequence_and_bad_input_on_every_binary(folder, drivers, fmu_binaries, wine_env,
-                                                     model_description, capsys):
-    var = {v.name: v.valueReference for v in model_description.modelVariables}
-    r = run_driver(folder, drivers, fmu_binaries, wine_env,
-                   ["check", model_description.guid, str(var["vehicle.v3"]),
-                    str(var["sensor[2].w"]), *(f"{name}={vr}" for name, vr in var.items())],
-                   timeout=300)
+def test_call_sequence_and_bad_input_on_every_binary(folder, build, drivers, build_under_test,
+                                                     wine_env, capsys):
+    binaries, md, resources = build_under_test(build)
+    r = run_driver(folder, drivers, binaries, wine_env, ["check", md.guid, *check_args(md)],
+                   timeout=300, resources=resources(folder))
     assert r.returncode == 0, f"{folder}:\n{r.stdout}\n{r.stderr}"
     checks, failures = summary(r.stdout, "checks")
     with capsys.disabled():
-        print(f"\n[cross] bad input   {folder:14s} {checks} checks, {failures} failure(s)")
+        print(f"\n[cross] bad input   {folder:14s} {build:7s} {checks} checks, "
+              f"{failures} failure(s)")
     assert failures == 0 and checks > 0, r.stdout
 
 
+@pytest.mark.parametrize("build", ["default", "slot"])
 @pytest.mark.parametrize("folder", list(PLATFORMS))
-def test_call_matrix_on_every_binary(folder, drivers, fmu_binaries, wine_env, model_description,
-                                     capsys):
+def test_call_matrix_on_every_binary(folder, build, drivers, build_under_test, wine_env, capsys):
+    binaries, md, resources = build_under_test(build)
     table = [line for line in CALL_MATRIX.read_text().splitlines()
              if line.strip() and not line.startswith(("#", "vr "))]
     assert table, f"{CALL_MATRIX} has no cases"
-    r = run_driver(folder, drivers, fmu_binaries, wine_env,
-                   ["matrix", model_description.guid, str(CALL_MATRIX)], timeout=300)
+    r = run_driver(folder, drivers, binaries, wine_env,
+                   ["matrix", md.guid, str(CALL_MATRIX), *matrix_args(md)], timeout=300,
+                   resources=resources(folder))
     assert r.returncode == 0, f"{folder}:\n{r.stdout}\n{r.stderr}"
     cases, failures = summary(r.stdout, "cases")
     with capsys.disabled():
-        print(f"\n[cross] call matrix {folder:14s} {cases} cases, {failures} failure(s)")
+        print(f"\n[cross] call matrix {folder:14s} {build:7s} {cases} cases, "
+              f"{failures} failure(s)")
     assert cases == len(table), f"{folder}: {cases} cases run, the table has {len(table)}"
     assert failures == 0, r.stdout
 
