@@ -166,3 +166,31 @@ fn each_slot_takes_its_own_input_derivative() {
     assert!((v2b - (v2 + a0_2 * h)).abs() < 1e-12, "v2 after = {v2b}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A slot build's GUID refused because the build was not read from its resources says why:
+/// no fmuResourceLocation, one that is not a usable `file:` URI, or a folder without
+/// build.toml; each message names it (else "GUID mismatch ... from another build?" points at
+/// the modelDescription, which is right, and hides that the resources were never read).
+#[test]
+fn a_slot_guid_without_its_build_file_says_where_the_build_was_looked_for() {
+    let dir = std::env::temp_dir().join(format!("vb_slot_where_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let layout = &shared(Build::with_slots(2, 4, 4)).unwrap();
+    let guid = CString::new(guid_of(layout)).unwrap();
+    let folder = format!("file://{}", dir.display()).replace(' ', "%20");
+    for (uri, said) in [
+        (None, "no fmuResourceLocation"),
+        (Some(""), "no fmuResourceLocation"),
+        (
+            Some("file://server/share/resources"),
+            "fmuResourceLocation: bad file URI",
+        ),
+        (Some(folder.as_str()), "build.toml not found"),
+    ] {
+        let log = Fmu::try_new("x", &guid, uri, false).err().unwrap();
+        let text = format!("{log:?}");
+        assert!(text.contains("GUID mismatch"), "{uri:?}: {text}");
+        assert!(text.contains(said), "{uri:?}: {text}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -13,7 +13,7 @@ use super::ffi_util::{list, slice, slice_mut, string, write};
 use super::guard::{into_component, Component, StateBox, STATE_TAG};
 use super::logger::{c_string, Logger};
 use super::types::*;
-use crate::model::build::Build;
+use crate::model::build::{Build, BUILD_FILE};
 use crate::model::fmu_state::Snapshot;
 use crate::model::guid::guid_of;
 use crate::model::layout::shared;
@@ -59,17 +59,30 @@ pub unsafe fn instantiate(
             other => return Err(format!("fmuType {other} is not a valid fmi2Type")),
         }
         // The build: resources/build.toml, or the default FMU.
-        let dir = resources
+        let parsed = resources
             .as_deref()
             .filter(|r| !r.is_empty())
-            .and_then(|r| file_uri_to_path(r).ok());
-        let layout = Build::from_resources(dir.as_deref())
+            .map(file_uri_to_path);
+        let dir = parsed.as_ref().and_then(|p| p.as_ref().ok());
+        let layout = Build::from_resources(dir.map(|d| d.as_path()))
             .and_then(|b| shared(b).map_err(|e| e.to_string()))?;
         let expected = guid_of(&layout);
         match fmu_guid.as_deref() {
             Some(g) if g == expected => {}
             Some(g) => {
-                return Err(format!("GUID mismatch: fmuGUID = {g}, this binary is {expected} (modelDescription.xml from another build?)"))
+                // Where the build came from: a slot build's GUID is refused when its
+                // build.toml was not read, and the message must say so.
+                let source = match &parsed {
+                    None => "no fmuResourceLocation, so the default FMU's build".to_string(),
+                    Some(Err(e)) => {
+                        format!("fmuResourceLocation: {e}, so the default FMU's build")
+                    }
+                    Some(Ok(d)) => match d.join(BUILD_FILE) {
+                        f if f.is_file() => format!("the build of {}", f.display()),
+                        f => format!("{} not found, so the default FMU's build", f.display()),
+                    },
+                };
+                return Err(format!("GUID mismatch: fmuGUID = {g}, this binary is {expected} ({source}; modelDescription.xml from another build?)"));
             }
             None => return Err("fmuGUID is NULL".into()),
         }
