@@ -42,7 +42,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from fmpy import extract, read_model_description, simulate_fmu
 
 import importers_support as S
