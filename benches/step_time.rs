@@ -20,7 +20,7 @@ use std::time::Instant;
 
 use vbi_physics::mesh::W;
 use vbi_physics::sparse::Cholesky;
-use vbi_physics::vehicle::{trains, HslmA};
+use vbi_physics::vehicle::{trains, HslmA, RailCarParams, TrainParams};
 use vbi_physics::{
     AccelerationInput, BridgeConfig, Simulation, SimulationConfig, SolvePath, VehicleConfig,
     VehicleKind,
@@ -38,6 +38,9 @@ enum Fleet {
     Trains(usize),
     /// n of the 32-axle HSLM-A1 intermediate coaches as moving forces, 400 m apart.
     Hslm(usize),
+    /// One train of n AVE S-103 end cars (four axles each) at the series' coupling distance,
+    /// front at 300 m: the 10-car / 40-axle train of issue 14.
+    RailCars(usize),
 }
 
 impl Fleet {
@@ -70,6 +73,13 @@ impl Fleet {
                     .map(|k| place(k, VehicleKind::MovingForce(a1.clone()), 400.0, 400.0))
                     .collect()
             }
+            Fleet::RailCars(n) => {
+                let car = RailCarParams::ave_s103();
+                let gap = 2.0 * (trains::COUPLED_END_OVERHANG - car.lt);
+                let cars = vec![VehicleKind::RailCar(car); n];
+                let train = TrainParams::coupled(cars, &vec![gap; n - 1]);
+                vec![place(0, VehicleKind::Train(train), 300.0, 0.0)]
+            }
         }
     }
 
@@ -78,6 +88,7 @@ impl Fleet {
             Fleet::Paper(n) => format!("{n} veh"),
             Fleet::Trains(n) => format!("{n} AVE S-103"),
             Fleet::Hslm(n) => format!("{n} HSLM-A1 c."),
+            Fleet::RailCars(n) => format!("{n}-car train"),
         }
     }
 }
@@ -524,6 +535,7 @@ fn main() {
         Fleet::Trains(1),
         Fleet::Trains(2),
         Fleet::Hslm(1),
+        Fleet::RailCars(10),
     ] {
         cases.push(case(300, fleet, SolvePath::LowRank));
     }
