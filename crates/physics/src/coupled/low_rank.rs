@@ -21,10 +21,12 @@
 //! wheels. Those columns are cached: a wheel crosses an element in tens of steps, so a new
 //! column (one solve) is needed only when a wheel reaches a new node. A step thus costs one
 //! solve with the bridge factor plus O(DOFs · wheels).
-use nalgebra::DMatrix;
-
-use super::contact::{ContactShape, ContactSpec};
-use super::dense::lu_solve_in_place;
+//!
+//! The contact system is local too (see [`super::contact_system`]): a truncated column
+//! reaches a few tens of metres, so F vanishes between contacts further apart, and H couples
+//! only the contacts of one car; its solve is linear in the number of axles.
+use super::contact::ContactShape;
+use super::contact_system::{solve_contact_system, ContactCoupling, ContactWork};
 use crate::sparse::Cholesky;
 
 /// The cached columns of `A_b⁻¹`, one per bridge DOF under a wheel, least recently used
@@ -38,9 +40,14 @@ use crate::sparse::Cholesky;
 #[derive(Debug)]
 pub struct ColumnCache {
     n: usize,
+    /// Position along the deck (X) of each DOF's node.
+    dof_x: Vec<f64>,
     columns: Vec<f64>,
     support: Vec<u32>,
     support_len: Vec<usize>,
+    /// Per slot, the X range of the nodes of its column's support: outside it the column is
+    /// exactly zero, so two contacts further apart have no flexibility between them.
+    reach: Vec<(f64, f64)>,
     slot_dof: Vec<usize>,
     slot_stamp: Vec<u64>,
     dof_slot: Vec<u32>,
@@ -53,13 +60,22 @@ const NO_SLOT: u32 = u32::MAX;
 pub const DROP_BELOW: f64 = 1e-18;
 
 impl ColumnCache {
-    /// A cache of `capacity` columns of length `n`.
+    /// A cache of `capacity` columns of length `n`, all DOFs at one position (every column
+    /// then reaches every contact).
     pub fn new(n: usize, capacity: usize) -> ColumnCache {
+        ColumnCache::with_positions(vec![0.0; n], capacity)
+    }
+
+    /// A cache of `capacity` columns for the DOFs at positions `dof_x` along the deck.
+    pub fn with_positions(dof_x: Vec<f64>, capacity: usize) -> ColumnCache {
+        let n = dof_x.len();
         ColumnCache {
             n,
+            dof_x,
             columns: vec![0.0; n * capacity],
             support: vec![0; n * capacity],
             support_len: vec![0; capacity],
+            reach: vec![(0.0, 0.0); capacity],
             slot_dof: vec![usize::MAX; capacity],
             slot_stamp: vec![0; capacity],
             dof_slot: vec![NO_SLOT; n],
@@ -93,15 +109,18 @@ impl ColumnCache {
         let peak = column.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
         let support = &mut self.support[victim * self.n..(victim + 1) * self.n];
         let mut len = 0;
+        let mut reach = (f64::INFINITY, f64::NEG_INFINITY);
         for (i, c) in column.iter_mut().enumerate() {
             if c.abs() > DROP_BELOW * peak {
                 support[len] = i as u32;
                 len += 1;
+                reach = (reach.0.min(self.dof_x[i]), reach.1.max(self.dof_x[i]));
             } else {
                 *c = 0.0;
             }
         }
         self.support_len[victim] = len;
+        self.reach[victim] = reach;
         self.slot_dof[victim] = dof;
         self.slot_stamp[victim] = self.stamp;
         self.dof_slot[dof] = victim as u32;
@@ -115,6 +134,18 @@ impl ColumnCache {
         &self.columns[s * self.n..(s + 1) * self.n]
     }
 
+    /// The X range outside which the cached column of `dof` is exactly zero.
+    #[inline]
+    pub fn reach(&self, dof: usize) -> (f64, f64) {
+        self.reach[self.dof_slot[dof] as usize]
+    }
+
+    /// The position along the deck of `dof`'s node.
+    #[inline]
+    pub fn position(&self, dof: usize) -> f64 {
+        self.dof_x[dof]
+    }
+
     /// The indices of the entries kept in the cached column of `dof`.
     #[inline]
     pub fn support(&self, dof: usize) -> &[u32] {
@@ -123,103 +154,18 @@ impl ColumnCache {
     }
 }
 
-/// Scratch of the contact system, sized once for the number of contacts.
-#[derive(Debug, Clone)]
-pub struct ContactWork {
-    /// `Uᵀ x₀`, then y.
-    pub y: Vec<f64>,
-    /// `b = K Eᵀ A_v⁻¹ f_v`.
-    pub b: Vec<f64>,
-    /// Contact forces h.
-    pub h: Vec<f64>,
-    /// Flexibility F (row-major m × m).
-    pub flexibility: Vec<f64>,
-    /// The system matrix I + F H (row-major).
-    pub system: Vec<f64>,
-}
-
-impl ContactWork {
-    /// Scratch for `m` contacts.
-    pub fn new(m: usize) -> ContactWork {
-        ContactWork {
-            y: vec![0.0; m],
-            b: vec![0.0; m],
-            h: vec![0.0; m],
-            flexibility: vec![0.0; m * m],
-            system: vec![0.0; m * m],
-        }
-    }
-}
-
-/// The constant `H = K − K G K` (row-major m × m) from the vehicles' inverse effective
-/// matrices.
-pub fn contact_coupling(
-    contacts: &[ContactSpec],
-    vehicle_inverse: &[DMatrix<f64>],
-    vehicle_offset: &[usize],
-) -> Vec<f64> {
-    let m = contacts.len();
-    let mut h = vec![0.0; m * m];
-    for (c, cc) in contacts.iter().enumerate() {
-        for (d, cd) in contacts.iter().enumerate() {
-            let mut value = if c == d { cc.k } else { 0.0 };
-            if cc.vehicle == cd.vehicle {
-                let o = vehicle_offset[cc.vehicle];
-                let g = vehicle_inverse[cc.vehicle][(cc.vehicle_dof - o, cd.vehicle_dof - o)];
-                value -= cc.k * g * cd.k;
-            }
-            h[c * m + d] = value;
-        }
-    }
-    h
-}
-
 /// Solves the contact system for the road displacements y and contact forces h, and applies
 /// the correction `x_b ← x₀ − A_b⁻¹ U h` in place. `x_b` holds x₀ on entry; `work.b` holds b.
-/// `blocks[c]` is the range of the contacts of c's vehicle: H couples only those. Returns
-/// false if the small system is singular.
+/// Returns false if the small system is singular.
 pub fn correct_bridge(
     shapes: &[ContactShape],
-    coupling: &[f64],
-    blocks: &[(usize, usize)],
+    coupling: &ContactCoupling,
     cache: &ColumnCache,
     x_b: &mut [f64],
     work: &mut ContactWork,
 ) -> bool {
-    let m = shapes.len();
-    // F = Uᵀ A_b⁻¹ U from the cached columns, and y₀ = Uᵀ x₀.
-    for c in 0..m {
-        work.y[c] = shapes[c].apply(x_b);
-        for d in 0..m {
-            let mut f = 0.0;
-            for (dof_d, w_d) in shapes[d].entries() {
-                let column = cache.column(dof_d);
-                f += w_d * shapes[c].apply(column);
-            }
-            work.flexibility[c * m + d] = f;
-        }
-    }
-    // (I + F H) y = y₀ + F b, with H block-diagonal per vehicle.
-    for c in 0..m {
-        let row = &work.flexibility[c * m..(c + 1) * m];
-        work.h[c] = work.y[c] + row.iter().zip(&work.b).map(|(f, b)| f * b).sum::<f64>();
-        for d in 0..m {
-            let (start, end) = blocks[d];
-            let fh: f64 = (start..end).map(|e| row[e] * coupling[e * m + d]).sum();
-            work.system[c * m + d] = if c == d { 1.0 } else { 0.0 } + fh;
-        }
-    }
-    if !lu_solve_in_place(&mut work.system, m, &mut work.h) {
+    if !solve_contact_system(shapes, coupling, cache, x_b, work) {
         return false;
-    }
-    work.y.copy_from_slice(&work.h);
-    // h = H y − b, then x_b −= Σ h_c A_b⁻¹ u_c over each column's support.
-    for c in 0..m {
-        let (start, end) = blocks[c];
-        work.h[c] = (start..end)
-            .map(|d| coupling[c * m + d] * work.y[d])
-            .sum::<f64>()
-            - work.b[c];
     }
     for (c, shape) in shapes.iter().enumerate() {
         for (dof, w) in shape.entries() {

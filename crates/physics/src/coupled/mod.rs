@@ -15,6 +15,7 @@
 //! assert!(r1x > 0.0); // braking pushes the deck forward
 //! ```
 mod contact;
+mod contact_system;
 mod crossing;
 mod dense;
 mod low_rank;
@@ -186,6 +187,7 @@ impl Simulation {
         let mut counters = Counters::default();
         let operator = StepOperator::new(
             &config,
+            &mesh,
             &bridge,
             rayleigh,
             &vehicles,
@@ -400,6 +402,7 @@ impl Simulation {
         if !use_main && self.other_operator.as_ref().is_none_or(|o| o.dt() != sub) {
             let op = StepOperator::new(
                 &self.config,
+                &self.mesh,
                 &self.bridge,
                 self.rayleigh,
                 &self.vehicles,

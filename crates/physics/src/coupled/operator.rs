@@ -4,11 +4,13 @@
 use nalgebra::DMatrix;
 
 use super::contact::ContactSpec;
-use super::low_rank::{contact_coupling, correct_bridge, ColumnCache, ContactWork};
+use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
+use super::low_rank::{correct_bridge, ColumnCache};
 use super::{Counters, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
 use crate::config::{SimulationConfig, SolvePath};
 use crate::damping::Rayleigh;
+use crate::mesh::Mesh;
 use crate::newmark::NewmarkCoefficients;
 use crate::sparse::Cholesky;
 use crate::state::{Dofs, State};
@@ -35,9 +37,7 @@ struct LowRankData {
     factor: Cholesky,
     cache: ColumnCache,
     vehicle_inverse: Vec<DMatrix<f64>>,
-    coupling: Vec<f64>,
-    /// Per contact, the range of the contacts of its vehicle.
-    blocks: Vec<(usize, usize)>,
+    coupling: ContactCoupling,
     work: ContactWork,
 }
 
@@ -50,9 +50,13 @@ enum PathData {
 }
 
 impl StepOperator {
-    /// Factorizes (low-rank path) or prepares (monolithic path) the system for step `dt`.
+    /// Factorizes (low-rank path) or prepares (monolithic path) the system for step `dt`. The
+    /// mesh gives the position of each bridge DOF, which bounds the reach of the columns of
+    /// `A_b⁻¹` and orders the contacts along the deck.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         config: &SimulationConfig,
+        mesh: &Mesh,
         bridge: &BridgeMatrices,
         rayleigh: Rayleigh,
         vehicles: &[VehicleBlock],
@@ -89,21 +93,27 @@ impl StepOperator {
                     })
                     .collect::<Result<Vec<_>, _>>()?;
                 let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
-                let coupling = contact_coupling(contacts, &vehicle_inverse, &offsets);
+                let coupling = ContactCoupling::new(contacts, &vehicle_inverse, &offsets);
                 let wheels: usize = vehicles.iter().map(|v| v.model.wheels.len()).sum();
+                let mut dof_x = vec![0.0; n_b];
+                for (node, dofs) in mesh.nodes.iter().zip(&mesh.dofs) {
+                    for dof in dofs.iter().flatten() {
+                        dof_x[*dof] = node.x;
+                    }
+                }
+                // One vehicle keeps its contacts' order: its results are those of the dense
+                // solve, to the bit.
+                let policy = if vehicles.len() > 1 {
+                    ContactOrder::OwnOrAlongDeck
+                } else {
+                    ContactOrder::Own
+                };
                 PathData::LowRank(Box::new(LowRankData {
                     factor,
-                    cache: ColumnCache::new(n_b, (12 * wheels).min(n_b).max(1)),
+                    cache: ColumnCache::with_positions(dof_x, (12 * wheels).min(n_b).max(1)),
                     vehicle_inverse,
                     coupling,
-                    blocks: contacts
-                        .iter()
-                        .map(|c| {
-                            let range = vehicles[c.vehicle].contacts();
-                            (range.start, range.end)
-                        })
-                        .collect(),
-                    work: ContactWork::new(contacts.len()),
+                    work: ContactWork::new(contacts.len(), policy),
                 }))
             }
             SolvePath::Monolithic => PathData::Monolithic { bridge_lower },
@@ -151,7 +161,6 @@ impl StepOperator {
                     cache,
                     vehicle_inverse,
                     coupling,
-                    blocks,
                     work: cw,
                 } = &mut **data;
                 cache.next_step();
@@ -172,14 +181,7 @@ impl StepOperator {
                 for (c, spec) in contacts.iter().enumerate() {
                     cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
                 }
-                if !correct_bridge(
-                    &work.shapes,
-                    coupling,
-                    blocks,
-                    cache,
-                    &mut work.rhs_bridge,
-                    cw,
-                ) {
+                if !correct_bridge(&work.shapes, coupling, cache, &mut work.rhs_bridge, cw) {
                     return Err(SingularStep);
                 }
                 // x_v = z + A_v⁻¹ E K y.
@@ -188,6 +190,9 @@ impl StepOperator {
                     let inv = &vehicle_inverse[spec.vehicle];
                     let col = spec.vehicle_dof - v.offset;
                     let s = spec.k * cw.y[c];
+                    if s == 0.0 {
+                        continue; // off the deck: adds exact zeros
+                    }
                     for i in 0..inv.nrows() {
                         self.vehicle_solution[v.offset + i] += inv[(i, col)] * s;
                     }
@@ -352,3 +357,4 @@ fn monolithic_solve(
     work.rhs_vehicle.copy_from_slice(&x[n_b..]);
     Ok(())
 }
+
