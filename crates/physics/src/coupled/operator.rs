@@ -3,6 +3,8 @@
 //! contact forces.
 use nalgebra::DMatrix;
 
+use std::ops::Range;
+
 use super::contact::ContactSpec;
 use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
 use super::low_rank::{correct_bridge, ColumnCache};
@@ -27,6 +29,8 @@ pub struct StepOperator {
     /// Per vehicle: its effective matrix `K_v + K_contact + c_m·M_v + c_c·C_v`.
     vehicle_effective: Vec<DMatrix<f64>>,
     path: PathData,
+    /// Per vehicle, its independent DOF blocks (the cars of a train).
+    cars: Vec<Vec<Range<usize>>>,
     /// Scratch for the vehicle solve.
     vehicle_solution: Vec<f64>,
 }
@@ -118,10 +122,23 @@ impl StepOperator {
             }
             SolvePath::Monolithic => PathData::Monolithic { bridge_lower },
         };
+        let cars = vehicles
+            .iter()
+            .enumerate()
+            .map(|(v, block)| {
+                let mut matrices = vec![&block.model.mass, &block.model.damping];
+                matrices.push(&vehicle_effective[v]);
+                if let PathData::LowRank(data) = &path {
+                    matrices.push(&data.vehicle_inverse[v]);
+                }
+                independent_blocks(&matrices)
+            })
+            .collect();
         Ok(StepOperator {
             coefficients,
             vehicle_effective,
             path,
+            cars,
             vehicle_solution: vec![0.0; n_v],
         })
     }
@@ -146,7 +163,7 @@ impl StepOperator {
     ) -> Result<(), SingularStep> {
         let co = self.coefficients;
         bridge_rhs(&co, bridge, rayleigh, &state.bridge, work);
-        vehicle_rhs(&co, vehicles, state, work);
+        vehicle_rhs(&co, vehicles, &self.cars, state, work);
         for (c, spec) in contacts.iter().enumerate() {
             // The contact target t and static load P reach the road as −(k·t + P)·Nᵀ and the
             // wheel as +k·t (see `contact`).
@@ -171,12 +188,16 @@ impl StepOperator {
                 }
                 factor.solve_in_place(&mut work.rhs_bridge);
                 // z = A_v⁻¹ f_v per vehicle, and b = K Eᵀ z.
-                for (v, inv) in vehicles.iter().zip(vehicle_inverse.iter()) {
-                    dense_mul(
-                        inv,
-                        &work.rhs_vehicle[v.offset..],
-                        &mut self.vehicle_solution[v.offset..],
-                    );
+                for ((v, inv), cars) in vehicles.iter().zip(vehicle_inverse.iter()).zip(&self.cars)
+                {
+                    for car in cars {
+                        block_mul(
+                            inv,
+                            car.clone(),
+                            &work.rhs_vehicle[v.offset..],
+                            &mut self.vehicle_solution[v.offset..],
+                        );
+                    }
                 }
                 for (c, spec) in contacts.iter().enumerate() {
                     cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
@@ -193,7 +214,7 @@ impl StepOperator {
                     if s == 0.0 {
                         continue; // off the deck: adds exact zeros
                     }
-                    for i in 0..inv.nrows() {
+                    for i in car_of(&self.cars[spec.vehicle], col) {
                         self.vehicle_solution[v.offset + i] += inv[(i, col)] * s;
                     }
                 }
@@ -265,10 +286,11 @@ fn bridge_rhs(
 fn vehicle_rhs(
     co: &NewmarkCoefficients,
     vehicles: &[VehicleBlock],
+    cars: &[Vec<Range<usize>>],
     state: &State,
     work: &mut Workspace,
 ) {
-    for (v, vs) in vehicles.iter().zip(&state.vehicles) {
+    for ((v, vs), cars) in vehicles.iter().zip(&state.vehicles).zip(cars) {
         let n = v.model.n_dofs();
         let a0 = vs.motion.a;
         let (pm, pc) = (
@@ -280,13 +302,15 @@ fn vehicle_rhs(
             pm[j] = co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0;
             pc[j] = co.damping_predictor(d, vel, acc);
         }
-        // Column-major walk over the (small, dense) vehicle matrices.
+        // Column-major walk over the (small, dense) vehicle matrices, car by car.
         let out = &mut work.rhs_vehicle[v.offset..v.offset + n];
         out.iter_mut().for_each(|f| *f = 0.0);
-        for j in 0..n {
-            let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
-            for i in 0..n {
-                out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
+        for car in cars {
+            for j in car.clone() {
+                let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
+                for i in car.clone() {
+                    out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
+                }
             }
         }
         for (f, m) in out.iter_mut().zip(&v.model.braking_mass) {
@@ -295,11 +319,46 @@ fn vehicle_rhs(
     }
 }
 
-fn dense_mul(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
-    let n = a.nrows();
-    for i in 0..n {
-        y[i] = (0..n).map(|j| a[(i, j)] * x[j]).sum();
+/// `y = A x` over the rows and columns of one independent block.
+fn block_mul(a: &DMatrix<f64>, block: Range<usize>, x: &[f64], y: &mut [f64]) {
+    for i in block.clone() {
+        y[i] = block.clone().map(|j| a[(i, j)] * x[j]).sum();
     }
+}
+
+/// The consecutive DOF ranges that none of `matrices` couples to each other (exact zeros
+/// outside the diagonal blocks): the cars of a train, which interact only through the road.
+/// Products restricted to them skip only exact zeros, so they equal the full products to the
+/// bit, in O(Σ block²) instead of O(n²) for a train of many cars.
+fn independent_blocks(matrices: &[&DMatrix<f64>]) -> Vec<Range<usize>> {
+    let n = matrices.first().map_or(0, |a| a.nrows());
+    let mut blocks = Vec::new();
+    let (mut start, mut end) = (0, 0);
+    for i in 0..n {
+        // The farthest DOF that row or column i reaches.
+        for a in matrices {
+            for j in (i + 1..n).rev() {
+                if a[(i, j)] != 0.0 || a[(j, i)] != 0.0 {
+                    end = end.max(j);
+                    break;
+                }
+            }
+        }
+        if end <= i {
+            blocks.push(start..i + 1);
+            start = i + 1;
+            end = start;
+        }
+    }
+    blocks
+}
+
+/// The block that holds DOF `dof`.
+fn car_of(cars: &[Range<usize>], dof: usize) -> Range<usize> {
+    cars.iter()
+        .find(|car| car.contains(&dof))
+        .cloned()
+        .unwrap_or(0..0)
 }
 
 /// Updates displacements, velocities and accelerations; returns the sum of the new
@@ -358,3 +417,23 @@ fn monolithic_solve(
     Ok(())
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn independent_blocks_are_the_uncoupled_cars() {
+        // Cars of 2, 3 and 1 DOFs; the second's coupling (1, 3) only in the second matrix's
+        // upper triangle, and (4, 2) only in the first's lower one.
+        let mut a = DMatrix::<f64>::identity(6, 6);
+        a[(0, 1)] = 0.5;
+        a[(1, 0)] = 0.5;
+        a[(4, 2)] = -0.25;
+        let mut b = DMatrix::<f64>::zeros(6, 6);
+        b[(2, 3)] = 1.0;
+        assert_eq!(independent_blocks(&[&a, &b]), vec![0..2, 2..5, 5..6]);
+        b[(1, 5)] = 1.0;
+        assert_eq!(independent_blocks(&[&a, &b]), vec![0..6]);
+        assert_eq!(car_of(&[0..2, 2..5, 5..6], 3), 2..5);
+    }
+}
