@@ -29,14 +29,17 @@ use super::contact::ContactShape;
 use super::contact_system::{solve_contact_system, ContactCoupling, ContactWork};
 use crate::sparse::Cholesky;
 
-/// The cached columns of `A_b⁻¹`, one per bridge DOF under a wheel, least recently used
-/// evicted first. Preallocated: filling a slot never allocates.
+/// The cached columns of `A_b⁻¹`, one per bridge DOF under a wheel. Preallocated: filling a
+/// slot never allocates.
 ///
-/// With the mass term `M/(β dt²)` dominating the effective matrix, its inverse decays
-/// exponentially away from the loaded DOF (about 80 entries of a column of the 300-span
-/// viaduct exceed 1e-16 of its peak). Each column keeps the list of its entries above
-/// [`DROP_BELOW`] of its peak (the rest are set to zero, below rounding of every sum they
-/// enter), so the correction costs O(support) per wheel instead of O(DOFs).
+/// The column evicted is the one whose node is farthest along the deck from every wheel
+/// (given to [`ColumnCache::next_step_at`]; least recently used first without wheels). The
+/// wheels of a vehicle or a train follow each other, so the columns a wheel will need next
+/// are those that the wheel ahead of it used, between the two, while the columns behind the
+/// last wheel are no longer needed. Least recently used first evicts the columns between the
+/// axles first (the front axle left them before the rear axle left those behind it) and
+/// solves them again for every axle once the wheelbase exceeds what the cache holds.
+///
 #[derive(Debug)]
 pub struct ColumnCache {
     n: usize,
@@ -52,6 +55,8 @@ pub struct ColumnCache {
     slot_stamp: Vec<u64>,
     dof_slot: Vec<u32>,
     stamp: u64,
+    /// The positions of the wheels on the deck this step, ascending.
+    wheels: Vec<f64>,
 }
 
 const NO_SLOT: u32 = u32::MAX;
@@ -80,12 +85,39 @@ impl ColumnCache {
             slot_stamp: vec![0; capacity],
             dof_slot: vec![NO_SLOT; n],
             stamp: 0,
+            wheels: Vec::new(),
         }
     }
 
     /// Starts a new step: columns used from now on are protected from eviction.
     pub fn next_step(&mut self) {
         self.stamp += 1;
+        self.wheels.clear();
+    }
+
+    /// Starts a new step with the wheels at positions `wheels` along the deck (any order; at
+    /// most as many as given to [`ColumnCache::reserve_wheels`] at once, or it allocates).
+    pub fn next_step_at(&mut self, wheels: impl IntoIterator<Item = f64>) {
+        self.next_step();
+        self.wheels.extend(wheels);
+        self.wheels.sort_unstable_by(f64::total_cmp);
+    }
+
+    /// Room for `count` wheel positions, so that [`ColumnCache::next_step_at`] never
+    /// allocates.
+    pub fn reserve_wheels(&mut self, count: usize) {
+        self.wheels.reserve(count);
+    }
+
+    /// How far the node of `dof` is from the nearest wheel (infinite without wheels).
+    fn distance_to_wheels(&self, dof: usize) -> f64 {
+        let x = self.dof_x[dof];
+        let i = self.wheels.partition_point(|&w| w < x);
+        let after = self.wheels.get(i).map_or(f64::INFINITY, |w| w - x);
+        let before = i
+            .checked_sub(1)
+            .map_or(f64::INFINITY, |j| x - self.wheels[j]);
+        after.min(before)
     }
 
     /// Makes sure the column of `dof` is cached; returns the number of solves done (0 or 1).
@@ -95,8 +127,20 @@ impl ColumnCache {
             self.slot_stamp[slot as usize] = self.stamp;
             return 0;
         }
+        // Among the columns not used in this step: an empty slot, else the farthest from the
+        // wheels, then the least recently used.
         let victim = (0..self.slot_dof.len())
-            .min_by_key(|&s| self.slot_stamp[s])
+            .filter(|&s| self.slot_stamp[s] < self.stamp)
+            .max_by(|&a, &b| {
+                let far = |s: usize| match self.slot_dof[s] {
+                    usize::MAX => f64::INFINITY,
+                    dof => self.distance_to_wheels(dof),
+                };
+                far(a)
+                    .total_cmp(&far(b))
+                    .then(self.slot_stamp[b].cmp(&self.slot_stamp[a]))
+                    .then(b.cmp(&a))
+            })
             .unwrap_or(0);
         debug_assert!(self.slot_stamp[victim] < self.stamp || self.slot_dof[victim] == usize::MAX);
         if self.slot_dof[victim] != usize::MAX {
@@ -188,4 +232,40 @@ pub fn correct_bridge(
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_wheel_finds_the_columns_of_the_wheel_ahead() {
+        // Two wheels 5 nodes apart move one node per step over a chain (1 m per node); the
+        // cache holds 8 columns. The rear wheel's next column was solved 5 steps ago for the
+        // front wheel and last used then, while 3 columns behind the rear wheel were used more
+        // recently: least recently used first would evict it and solve every column twice.
+        let n: usize = 80;
+        let mut lower = vec![(0, 0, 4.0)];
+        for i in 1..n {
+            lower.extend([(i, i, 4.0), (i, i - 1, -1.0)]);
+        }
+        let mut factor = Cholesky::new(n, &lower, "test chain").unwrap();
+        let mut cache = ColumnCache::with_positions((0..n).map(|i| i as f64).collect(), 8);
+        let mut solves = 0;
+        for front in 5..n {
+            cache.next_step_at([front as f64, (front - 5) as f64]);
+            solves += cache.ensure(front, &mut factor);
+            solves += cache.ensure(front - 5, &mut factor);
+            // The column is that of the full solve.
+            let mut e = vec![0.0; n];
+            e[front - 5] = 1.0;
+            factor.solve_in_place(&mut e);
+            let column = cache.column(front - 5);
+            for &k in cache.support(front - 5) {
+                assert_eq!(column[k as usize], e[k as usize]);
+            }
+        }
+        // Each node solved once, but the rear wheel's first five.
+        assert_eq!(solves, (n - 5) as u64 + 5);
+    }
 }

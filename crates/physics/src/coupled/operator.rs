@@ -112,9 +112,11 @@ impl StepOperator {
                 } else {
                     ContactOrder::Own
                 };
+                let mut cache = ColumnCache::with_positions(dof_x, (12 * wheels).min(n_b).max(1));
+                cache.reserve_wheels(contacts.len());
                 PathData::LowRank(Box::new(LowRankData {
                     factor,
-                    cache: ColumnCache::with_positions(dof_x, (12 * wheels).min(n_b).max(1)),
+                    cache,
                     vehicle_inverse,
                     coupling,
                     work: ContactWork::new(contacts.len(), policy),
@@ -180,7 +182,14 @@ impl StepOperator {
                     coupling,
                     work: cw,
                 } = &mut **data;
-                cache.next_step();
+                // The wheels on the deck guide the eviction of cached columns.
+                cache.next_step_at(
+                    work.shapes
+                        .iter()
+                        .zip(&work.positions)
+                        .filter(|(shape, _)| shape.len > 0)
+                        .map(|(_, &x)| x),
+                );
                 for shape in &work.shapes {
                     for (dof, _) in shape.entries() {
                         counters.column_solves += cache.ensure(dof, factor);
