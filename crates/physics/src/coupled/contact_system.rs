@@ -108,6 +108,8 @@ pub struct ContactWork {
     /// there (or [`OUT`]).
     order: Vec<usize>,
     rank: Vec<usize>,
+    /// Per contact, the least and greatest rank of the contacts of its row of H.
+    coupled: Vec<(usize, usize)>,
     /// The nonzero flexibilities `(d, F[c][d])` of row c at `f_start[c]..f_start[c + 1]`,
     /// d ascending.
     f_start: Vec<usize>,
@@ -131,6 +133,7 @@ impl ContactWork {
             needed: vec![false; m],
             order: Vec::with_capacity(m),
             rank: vec![OUT; m],
+            coupled: vec![(OUT, 0); m],
             f_start: vec![0; m + 1],
             flexibility: Vec::with_capacity(m * m),
             // The widest band: lower = upper = m − 1.
@@ -184,8 +187,7 @@ pub fn solve_contact_system(
     work.by_x
         .sort_unstable_by(|&c, &d| span[c].0.total_cmp(&span[d].0).then(c.cmp(&d)));
     form_flexibility(shapes, cache, work);
-    choose_order(coupling, work);
-    let band = band_of(coupling, work);
+    let band = choose_order(coupling, work);
     form_system(coupling, band, work);
     let n = band.n;
     if n > 0
@@ -259,8 +261,8 @@ fn form_flexibility(shapes: &[ContactShape], cache: &ColumnCache, work: &mut Con
     }
 }
 
-/// Sets the order of elimination and the ranks.
-fn choose_order(coupling: &ContactCoupling, work: &mut ContactWork) {
+/// Sets the order of elimination and the ranks; returns the band of the system in it.
+fn choose_order(coupling: &ContactCoupling, work: &mut ContactWork) -> Band {
     // Own order: every contact on the deck, and every contact that H couples to one (its
     // column of F H is not that of the identity).
     work.needed.iter_mut().for_each(|n| *n = false);
@@ -277,10 +279,10 @@ fn choose_order(coupling: &ContactCoupling, work: &mut ContactWork) {
         }
     }
     set_ranks(work);
-    if work.policy == ContactOrder::Own {
-        return;
-    }
     let own = band_of(coupling, work);
+    if work.policy == ContactOrder::Own {
+        return own;
+    }
     // Along the deck, without the contacts off it (their y is zero).
     work.order.clear();
     work.order.extend_from_slice(&work.by_x);
@@ -288,15 +290,17 @@ fn choose_order(coupling: &ContactCoupling, work: &mut ContactWork) {
     let along = band_of(coupling, work);
     // The own order unless its elimination costs more than twice as much and more than a few
     // microseconds (its results are then those of the dense solve, to the bit).
-    if cost(own) <= 2 * cost(along) + SMALL_ELIMINATION {
-        work.order.clear();
-        for (c, &needed) in work.needed.iter().enumerate() {
-            if needed {
-                work.order.push(c);
-            }
-        }
-        set_ranks(work);
+    if cost(own) > 2 * cost(along) + SMALL_ELIMINATION {
+        return along;
     }
+    work.order.clear();
+    for (c, &needed) in work.needed.iter().enumerate() {
+        if needed {
+            work.order.push(c);
+        }
+    }
+    set_ranks(work);
+    own
 }
 
 /// The multiplications of a banded elimination, about.
@@ -316,16 +320,22 @@ fn set_ranks(work: &mut ContactWork) {
 
 /// The band of `I + F H` in the current order: row rank(c) reaches the ranks of the contacts
 /// of H's rows of the contacts in c's row of F.
-fn band_of(coupling: &ContactCoupling, work: &ContactWork) -> Band {
+fn band_of(coupling: &ContactCoupling, work: &mut ContactWork) -> Band {
+    // Per contact e, the least and greatest rank in its row of H.
+    for (e, range) in work.coupled.iter_mut().enumerate() {
+        *range = coupling
+            .row(e)
+            .map(|(d, _)| work.rank[d])
+            .filter(|&r| r != OUT)
+            .fold((OUT, 0), |(lo, hi), r| (lo.min(r), hi.max(r)));
+    }
     let (mut lower, mut upper) = (0, 0);
     for (r, &c) in work.order.iter().enumerate() {
         for &(e, _) in &work.flexibility[work.f_start[c]..work.f_start[c + 1]] {
-            for (d, _) in coupling.row(e) {
-                let rd = work.rank[d];
-                if rd != OUT {
-                    lower = lower.max(r.saturating_sub(rd));
-                    upper = upper.max(rd.saturating_sub(r));
-                }
+            let (lo, hi) = work.coupled[e];
+            if lo != OUT {
+                lower = lower.max(r.saturating_sub(lo));
+                upper = upper.max(hi.saturating_sub(r));
             }
         }
     }
