@@ -3,12 +3,16 @@
 //! contact forces.
 use nalgebra::DMatrix;
 
+use std::ops::Range;
+
 use super::contact::ContactSpec;
-use super::low_rank::{contact_coupling, correct_bridge, ColumnCache, ContactWork};
+use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
+use super::low_rank::{correct_bridge, ColumnCache};
 use super::{Counters, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
 use crate::config::{SimulationConfig, SolvePath};
 use crate::damping::Rayleigh;
+use crate::mesh::Mesh;
 use crate::newmark::NewmarkCoefficients;
 use crate::sparse::Cholesky;
 use crate::state::{Dofs, State};
@@ -25,6 +29,8 @@ pub struct StepOperator {
     /// Per vehicle: its effective matrix `K_v + K_contact + c_m·M_v + c_c·C_v`.
     vehicle_effective: Vec<DMatrix<f64>>,
     path: PathData,
+    /// Per vehicle, its independent DOF blocks (the cars of a train).
+    cars: Vec<Vec<Range<usize>>>,
     /// Scratch for the vehicle solve.
     vehicle_solution: Vec<f64>,
 }
@@ -35,9 +41,7 @@ struct LowRankData {
     factor: Cholesky,
     cache: ColumnCache,
     vehicle_inverse: Vec<DMatrix<f64>>,
-    coupling: Vec<f64>,
-    /// Per contact, the range of the contacts of its vehicle.
-    blocks: Vec<(usize, usize)>,
+    coupling: ContactCoupling,
     work: ContactWork,
 }
 
@@ -50,9 +54,13 @@ enum PathData {
 }
 
 impl StepOperator {
-    /// Factorizes (low-rank path) or prepares (monolithic path) the system for step `dt`.
+    /// Factorizes (low-rank path) or prepares (monolithic path) the system for step `dt`. The
+    /// mesh gives the position of each bridge DOF, which bounds the reach of the columns of
+    /// `A_b⁻¹` and orders the contacts along the deck.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         config: &SimulationConfig,
+        mesh: &Mesh,
         bridge: &BridgeMatrices,
         rayleigh: Rayleigh,
         vehicles: &[VehicleBlock],
@@ -89,29 +97,50 @@ impl StepOperator {
                     })
                     .collect::<Result<Vec<_>, _>>()?;
                 let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
-                let coupling = contact_coupling(contacts, &vehicle_inverse, &offsets);
+                let coupling = ContactCoupling::new(contacts, &vehicle_inverse, &offsets);
                 let wheels: usize = vehicles.iter().map(|v| v.model.wheels.len()).sum();
+                let mut dof_x = vec![0.0; n_b];
+                for (node, dofs) in mesh.nodes.iter().zip(&mesh.dofs) {
+                    for dof in dofs.iter().flatten() {
+                        dof_x[*dof] = node.x;
+                    }
+                }
+                // One vehicle keeps its contacts' order: its results are those of the dense
+                // solve, to the bit.
+                let policy = if vehicles.len() > 1 {
+                    ContactOrder::OwnOrAlongDeck
+                } else {
+                    ContactOrder::Own
+                };
+                let mut cache = ColumnCache::with_positions(dof_x, (12 * wheels).min(n_b).max(1));
+                cache.reserve_wheels(contacts.len());
                 PathData::LowRank(Box::new(LowRankData {
                     factor,
-                    cache: ColumnCache::new(n_b, (12 * wheels).min(n_b).max(1)),
+                    cache,
                     vehicle_inverse,
                     coupling,
-                    blocks: contacts
-                        .iter()
-                        .map(|c| {
-                            let range = vehicles[c.vehicle].contacts();
-                            (range.start, range.end)
-                        })
-                        .collect(),
-                    work: ContactWork::new(contacts.len()),
+                    work: ContactWork::new(contacts.len(), policy),
                 }))
             }
             SolvePath::Monolithic => PathData::Monolithic { bridge_lower },
         };
+        let cars = vehicles
+            .iter()
+            .enumerate()
+            .map(|(v, block)| {
+                let mut matrices = vec![&block.model.mass, &block.model.damping];
+                matrices.push(&vehicle_effective[v]);
+                if let PathData::LowRank(data) = &path {
+                    matrices.push(&data.vehicle_inverse[v]);
+                }
+                independent_blocks(&matrices)
+            })
+            .collect();
         Ok(StepOperator {
             coefficients,
             vehicle_effective,
             path,
+            cars,
             vehicle_solution: vec![0.0; n_v],
         })
     }
@@ -136,7 +165,7 @@ impl StepOperator {
     ) -> Result<(), SingularStep> {
         let co = self.coefficients;
         bridge_rhs(&co, bridge, rayleigh, &state.bridge, work);
-        vehicle_rhs(&co, vehicles, state, work);
+        vehicle_rhs(&co, vehicles, &self.cars, state, work);
         for (c, spec) in contacts.iter().enumerate() {
             // The contact target t and static load P reach the road as −(k·t + P)·Nᵀ and the
             // wheel as +k·t (see `contact`).
@@ -151,10 +180,16 @@ impl StepOperator {
                     cache,
                     vehicle_inverse,
                     coupling,
-                    blocks,
                     work: cw,
                 } = &mut **data;
-                cache.next_step();
+                // The wheels on the deck guide the eviction of cached columns.
+                cache.next_step_at(
+                    work.shapes
+                        .iter()
+                        .zip(&work.positions)
+                        .filter(|(shape, _)| shape.len > 0)
+                        .map(|(_, &x)| x),
+                );
                 for shape in &work.shapes {
                     for (dof, _) in shape.entries() {
                         counters.column_solves += cache.ensure(dof, factor);
@@ -162,24 +197,21 @@ impl StepOperator {
                 }
                 factor.solve_in_place(&mut work.rhs_bridge);
                 // z = A_v⁻¹ f_v per vehicle, and b = K Eᵀ z.
-                for (v, inv) in vehicles.iter().zip(vehicle_inverse.iter()) {
-                    dense_mul(
-                        inv,
-                        &work.rhs_vehicle[v.offset..],
-                        &mut self.vehicle_solution[v.offset..],
-                    );
+                for ((v, inv), cars) in vehicles.iter().zip(vehicle_inverse.iter()).zip(&self.cars)
+                {
+                    for car in cars {
+                        block_mul(
+                            inv,
+                            car.clone(),
+                            &work.rhs_vehicle[v.offset..],
+                            &mut self.vehicle_solution[v.offset..],
+                        );
+                    }
                 }
                 for (c, spec) in contacts.iter().enumerate() {
                     cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
                 }
-                if !correct_bridge(
-                    &work.shapes,
-                    coupling,
-                    blocks,
-                    cache,
-                    &mut work.rhs_bridge,
-                    cw,
-                ) {
+                if !correct_bridge(&work.shapes, coupling, cache, &mut work.rhs_bridge, cw) {
                     return Err(SingularStep);
                 }
                 // x_v = z + A_v⁻¹ E K y.
@@ -188,7 +220,10 @@ impl StepOperator {
                     let inv = &vehicle_inverse[spec.vehicle];
                     let col = spec.vehicle_dof - v.offset;
                     let s = spec.k * cw.y[c];
-                    for i in 0..inv.nrows() {
+                    if s == 0.0 {
+                        continue; // off the deck: adds exact zeros
+                    }
+                    for i in car_of(&self.cars[spec.vehicle], col) {
                         self.vehicle_solution[v.offset + i] += inv[(i, col)] * s;
                     }
                 }
@@ -260,10 +295,11 @@ fn bridge_rhs(
 fn vehicle_rhs(
     co: &NewmarkCoefficients,
     vehicles: &[VehicleBlock],
+    cars: &[Vec<Range<usize>>],
     state: &State,
     work: &mut Workspace,
 ) {
-    for (v, vs) in vehicles.iter().zip(&state.vehicles) {
+    for ((v, vs), cars) in vehicles.iter().zip(&state.vehicles).zip(cars) {
         let n = v.model.n_dofs();
         let a0 = vs.motion.a;
         let (pm, pc) = (
@@ -275,13 +311,15 @@ fn vehicle_rhs(
             pm[j] = co.mass_predictor(d, vel, acc) - v.model.longitudinal[j] * a0;
             pc[j] = co.damping_predictor(d, vel, acc);
         }
-        // Column-major walk over the (small, dense) vehicle matrices.
+        // Column-major walk over the (small, dense) vehicle matrices, car by car.
         let out = &mut work.rhs_vehicle[v.offset..v.offset + n];
         out.iter_mut().for_each(|f| *f = 0.0);
-        for j in 0..n {
-            let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
-            for i in 0..n {
-                out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
+        for car in cars {
+            for j in car.clone() {
+                let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
+                for i in car.clone() {
+                    out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
+                }
             }
         }
         for (f, m) in out.iter_mut().zip(&v.model.braking_mass) {
@@ -290,11 +328,46 @@ fn vehicle_rhs(
     }
 }
 
-fn dense_mul(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) {
-    let n = a.nrows();
-    for i in 0..n {
-        y[i] = (0..n).map(|j| a[(i, j)] * x[j]).sum();
+/// `y = A x` over the rows and columns of one independent block.
+fn block_mul(a: &DMatrix<f64>, block: Range<usize>, x: &[f64], y: &mut [f64]) {
+    for i in block.clone() {
+        y[i] = block.clone().map(|j| a[(i, j)] * x[j]).sum();
     }
+}
+
+/// The consecutive DOF ranges that none of `matrices` couples to each other (exact zeros
+/// outside the diagonal blocks): the cars of a train, which interact only through the road.
+/// Products restricted to them skip only exact zeros, so they equal the full products to the
+/// bit, in O(Σ block²) instead of O(n²) for a train of many cars.
+fn independent_blocks(matrices: &[&DMatrix<f64>]) -> Vec<Range<usize>> {
+    let n = matrices.first().map_or(0, |a| a.nrows());
+    let mut blocks = Vec::new();
+    let (mut start, mut end) = (0, 0);
+    for i in 0..n {
+        // The farthest DOF that row or column i reaches.
+        for a in matrices {
+            for j in (i + 1..n).rev() {
+                if a[(i, j)] != 0.0 || a[(j, i)] != 0.0 {
+                    end = end.max(j);
+                    break;
+                }
+            }
+        }
+        if end <= i {
+            blocks.push(start..i + 1);
+            start = i + 1;
+            end = start;
+        }
+    }
+    blocks
+}
+
+/// The block that holds DOF `dof`.
+fn car_of(cars: &[Range<usize>], dof: usize) -> Range<usize> {
+    cars.iter()
+        .find(|car| car.contains(&dof))
+        .cloned()
+        .unwrap_or(0..0)
 }
 
 /// Updates displacements, velocities and accelerations; returns the sum of the new
@@ -351,4 +424,25 @@ fn monolithic_solve(
     work.rhs_bridge.copy_from_slice(&x[..n_b]);
     work.rhs_vehicle.copy_from_slice(&x[n_b..]);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn independent_blocks_are_the_uncoupled_cars() {
+        // Cars of 2, 3 and 1 DOFs; the second's coupling (1, 3) only in the second matrix's
+        // upper triangle, and (4, 2) only in the first's lower one.
+        let mut a = DMatrix::<f64>::identity(6, 6);
+        a[(0, 1)] = 0.5;
+        a[(1, 0)] = 0.5;
+        a[(4, 2)] = -0.25;
+        let mut b = DMatrix::<f64>::zeros(6, 6);
+        b[(2, 3)] = 1.0;
+        assert_eq!(independent_blocks(&[&a, &b]), vec![0..2, 2..5, 5..6]);
+        b[(1, 5)] = 1.0;
+        assert_eq!(independent_blocks(&[&a, &b]), vec![0..6]);
+        assert_eq!(car_of(&[0..2, 2..5, 5..6], 3), 2..5);
+    }
 }
