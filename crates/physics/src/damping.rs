@@ -5,11 +5,29 @@
 //! iteration with the sparse Cholesky factor of K (Bathe's method): `X ← K⁻¹ M X`, then a
 //! Rayleigh–Ritz step on the small projected pencil. It scales to the largest viaducts, unlike a
 //! dense solve.
+//!
+//! Stopping: the wanted eigenvalues change by at most 1e-12 of themselves from one iteration to
+//! the next, or, when round-off keeps them from settling that far, they have stayed within
+//! `FLOOR_CHANGE` of themselves for `FLOOR_ITERATIONS` iterations in a row. The second rule is
+//! for stiff, finely meshed bridges: with 68 elements per 15 m pier the axial stiffness of an
+//! element (EA/L ≈ 1.8e11 N/m) against the deck's bending leaves the Ritz values jittering at
+//! about 1e-10 of themselves after the fifth iteration, so the first rule never held and such a
+//! bridge was refused after 500 iterations. Ten digits of ω are far more than the Rayleigh
+//! coefficients need. Where the values converge by a factor of 3 or more per iteration (Ritz
+//! values converge like (λᵢ/λ_{p+1})², with p = max(2·count, count + 8) vectors) the first rule
+//! holds before the second and the result is what it was before the second rule existed.
 use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::assembly::BridgeMatrices;
 use super::error::PhysicsError;
 use super::sparse::Cholesky;
+
+/// Relative change of an eigenvalue between iterations that counts as settled at round-off.
+const FLOOR_CHANGE: f64 = 1e-9;
+/// Consecutive iterations within `FLOOR_CHANGE` that end the iteration at round-off.
+const FLOOR_ITERATIONS: usize = 10;
+/// Iterations after which the solve is refused.
+const MAX_ITERATIONS: usize = 500;
 
 /// Rayleigh coefficients: C = `mass`·M + `stiffness`·K.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -53,7 +71,8 @@ pub fn natural_frequencies(
     }
     let mut previous = vec![f64::INFINITY; count];
     let mut column = vec![0.0; n];
-    for iteration in 1..=500 {
+    let mut settled = 0;
+    for iteration in 1..=MAX_ITERATIONS {
         // Z = K⁻¹ M X.
         let mut z = DMatrix::<f64>::zeros(n, p);
         for j in 0..p {
@@ -74,14 +93,18 @@ pub fn natural_frequencies(
                 matrix: "projected bridge mass",
             })?;
         x = z * vectors;
-        let converged =
-            (0..count).all(|i| (values[i] - previous[i]).abs() <= 1e-12 * values[i].abs());
+        let change =
+            |tol: f64| (0..count).all(|i| (values[i] - previous[i]).abs() <= tol * values[i].abs());
+        let converged = change(1e-12);
+        settled = if change(FLOOR_CHANGE) { settled + 1 } else { 0 };
         previous.copy_from_slice(&values[..count]);
-        if converged && iteration > 1 {
+        if (converged && iteration > 1) || settled >= FLOOR_ITERATIONS {
             return Ok(previous.iter().map(|&l| l.max(0.0).sqrt()).collect());
         }
     }
-    Err(PhysicsError::EigenNotConverged { iterations: 500 })
+    Err(PhysicsError::EigenNotConverged {
+        iterations: MAX_ITERATIONS,
+    })
 }
 
 fn apply(a: &super::sparse::Csc, x: &DMatrix<f64>) -> DMatrix<f64> {

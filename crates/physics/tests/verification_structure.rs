@@ -139,3 +139,46 @@ fn portal_frame_sway_stiffness() {
         "k = {k:e}, slope-deflection {k_exact:e}"
     );
 }
+
+/// Example 2's frame with 68 elements per 15 m pier: the subspace iteration's Ritz values settle
+/// at about 1e-10 of themselves (round-off: each pier element's axial stiffness EA/L ≈ 1.8e11 N/m
+/// against the deck's bending), where the 1e-12 rule alone never held and the bridge was refused
+/// after 500 iterations (found by fuzzing, docs/reliability.md). The two lowest frequencies
+/// equal those of a dense solve of the whole pencil to 1e-9 of themselves: the largest
+/// eigenvalues μ = 1/ω² of L⁻¹ M L⁻ᵀ (K = L Lᵀ, nalgebra's Cholesky and symmetric eigen, an
+/// independent method), which a dense solve gets to about 1e-15 of μ₁ and so of ω₁².
+#[test]
+fn finely_meshed_piers_settle_at_round_off() {
+    use nalgebra::{DMatrix, SymmetricEigen};
+
+    let cfg = BridgeConfig {
+        elements_per_pier: 68,
+        ..BridgeConfig::paper_example2()
+    };
+    let matrices = BridgeMatrices::assemble(&Mesh::viaduct(&cfg));
+    let omega = natural_frequencies(&matrices, 2).expect("the solve settles");
+    let n = matrices.stiffness.n();
+    let dense = |a: &vbi_physics::sparse::Csc| DMatrix::from_fn(n, n, |i, j| a.get(i, j));
+    let l = dense(&matrices.stiffness).cholesky().unwrap().l();
+    let l_inv_m = l.solve_lower_triangular(&dense(&matrices.mass)).unwrap();
+    let b = l.solve_lower_triangular(&l_inv_m.transpose()).unwrap();
+    let mut mu: Vec<f64> = SymmetricEigen::new((&b + b.transpose()) * 0.5)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    mu.sort_by(|a, b| b.total_cmp(a));
+    for (k, w) in omega.iter().enumerate() {
+        let exact = 1.0 / mu[k].sqrt();
+        eprintln!(
+            "mode {}: {w} rad/s, dense {exact}, relative {:e}",
+            k + 1,
+            (w - exact) / exact
+        );
+        assert!(
+            ((w - exact) / exact).abs() < 1e-9,
+            "mode {}: {w} against the dense {exact}",
+            k + 1
+        );
+    }
+}
