@@ -133,3 +133,37 @@ fn kinds_by_name_and_parameters_by_name() {
     assert!(!force.set_param("axle[0].P", 1.0));
     assert_eq!(force.param_names().len(), 2 + 2 * 3);
 }
+
+/// The size limits of a moving force and a train are where the dense vehicle matrices still
+/// assemble in about a second (docs/vehicles.md): the limit itself is accepted, one more is
+/// refused naming the count.
+#[test]
+fn axle_and_car_limits() {
+    use vbi_physics::vehicle::moving_force::MAX_AXLES;
+    use vbi_physics::vehicle::train::{TrainParams, MAX_CARS};
+    use vbi_physics::vehicle::MovingForceParams;
+    use vbi_physics::VehicleKind;
+    assert_eq!((MAX_AXLES, MAX_CARS), (500, 50));
+    let force = |n: usize| {
+        let axles: Vec<(f64, f64)> = (0..n).map(|j| (1e5, 1.5 * j as f64)).collect();
+        MovingForceParams::from_axles(&axles)
+    };
+    force(MAX_AXLES).validate(0).unwrap();
+    match force(MAX_AXLES + 1).validate(0) {
+        Err(e @ PhysicsError::ParamOutOfRange { .. }) => {
+            assert!(e.to_string().contains("<= 500"), "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let train = |n: usize| {
+        let car = VehicleKind::RailCar(RailCarParams::ave_s103_middle());
+        TrainParams::coupled(vec![car; n], &vec![3.0; n - 1])
+    };
+    train(MAX_CARS).validate(0).unwrap();
+    match train(MAX_CARS + 1).validate(0) {
+        Err(e @ PhysicsError::ParamOutOfRange { .. }) => {
+            assert!(e.to_string().contains("<= 50"), "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -439,29 +439,34 @@ impl VehicleBuilder {
 
 /// `Tᵀ·X·T` by loops over T's nonzeros (T is the pins' transformation: mostly unit columns).
 /// Written out rather than nalgebra's dense product, whose matrix-multiply kernels keep
-/// thread-local buffers that outlive an FMU library unloaded by its importer.
+/// thread-local buffers that outlive an FMU library unloaded by its importer. Each column's
+/// nonzeros are listed once, so the cost is O(n · nonzeros of T), about n² for a train or a
+/// moving force of hundreds of axles (a scan of every T[k][i] for every entry of the result
+/// was n³: 51 s for 1000 axles); the sums run over k in ascending order, as the scan did.
 fn congruence(t: &DMatrix<f64>, x: &DMatrix<f64>) -> DMatrix<f64> {
     let (n, m) = t.shape();
+    let columns: Vec<Vec<(usize, f64)>> = (0..m)
+        .map(|j| {
+            (0..n)
+                .filter(|&k| t[(k, j)] != 0.0)
+                .map(|k| (k, t[(k, j)]))
+                .collect()
+        })
+        .collect();
     let mut xt = DMatrix::<f64>::zeros(n, m);
-    for j in 0..m {
-        for k in 0..n {
-            let tkj = t[(k, j)];
-            if tkj != 0.0 {
-                for i in 0..n {
-                    xt[(i, j)] += x[(i, k)] * tkj;
-                }
+    for (j, column) in columns.iter().enumerate() {
+        for &(k, tkj) in column {
+            for i in 0..n {
+                xt[(i, j)] += x[(i, k)] * tkj;
             }
         }
     }
     let mut out = DMatrix::<f64>::zeros(m, m);
     for j in 0..m {
-        for i in 0..m {
+        for (i, column) in columns.iter().enumerate() {
             let mut sum = 0.0_f64;
-            for k in 0..n {
-                let tki = t[(k, i)];
-                if tki != 0.0 {
-                    sum += tki * xt[(k, j)];
-                }
+            for &(k, tki) in column {
+                sum += tki * xt[(k, j)];
             }
             out[(i, j)] = sum;
         }

@@ -19,8 +19,11 @@ use crate::error::{Param, PhysicsError};
 /// The kind's name.
 pub const NAME: &str = "moving_force";
 
-/// Most axles of one moving-force vehicle (a 400 m train has about 100).
-pub const MAX_AXLES: usize = 1000;
+/// Most axles of one moving-force vehicle: a 740 m freight train of 4-axle wagons has about
+/// 180, a 1.5 km one 400. The vehicle's matrices are dense (2 DOFs per axle), and their
+/// factorizations at assembly grow as the cube: 500 axles assemble in 0.6 s, 1000 took 15 s
+/// (`--profile ci`, docs/vehicles.md).
+pub const MAX_AXLES: usize = 500;
 
 /// Contact stiffness of each axle, vertical and longitudinal (N/m): the paper's wheels'.
 pub const CONTACT_STIFFNESS: f64 = 3.85e10;
@@ -150,7 +153,7 @@ impl MovingForceParams {
         let param = |field| Param::Vehicle { index, field };
         let n = self.axles.len();
         if !(1..=MAX_AXLES).contains(&n) {
-            return Err(out_of_range(param("axles"), n as f64, ">= 1 and <= 1000"));
+            return Err(out_of_range(param("axles"), n as f64, ">= 1 and <= 500"));
         }
         let mut previous = 0.0;
         for (j, axle) in self.axles.iter().enumerate() {

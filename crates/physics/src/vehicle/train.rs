@@ -16,8 +16,10 @@ use crate::error::{Param, PhysicsError};
 /// The kind's name.
 pub const NAME: &str = "train";
 
-/// Most cars of one train.
-pub const MAX_CARS: usize = 100;
+/// Most cars of one train: high-speed trains have up to 20 cars (two coupled sets), a train of
+/// rail cars is dense in its DOFs (17 per car) at assembly: 50 cars assemble in 0.5 s, 100 took
+/// 10 s (`--profile ci`, docs/vehicles.md). Longer trains: moving forces.
+pub const MAX_CARS: usize = 50;
 
 /// One car of a train.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,7 +62,7 @@ impl TrainParams {
                     field: "cars",
                 },
                 n as f64,
-                ">= 1 and <= 100",
+                ">= 1 and <= 50",
             ));
         }
         let mut previous = 0.0;
