@@ -1,18 +1,20 @@
-//! The low-rank path's column cache under eviction: a run long enough that the cache (12
-//! columns of the bridge's inverse effective matrix per wheel, least recently used evicted
-//! first) must drop columns and solve them again, against the monolithic path, which has no
-//! cache (it factorizes the whole coupled matrix every step).
+//! The low-rank path's column cache under eviction: a run long enough that the cache (24
+//! columns of the bridge's inverse effective matrix per wheel) must drop columns and solve
+//! them again, against the monolithic path, which has no cache (it factorizes the whole
+//! coupled matrix every step).
 //!
-//! Two paper vehicles cross example 2, the second 110 m behind the first. The deck has 19
-//! nodes of 3 DOFs; when the second vehicle reaches a node, the first has used the columns of
-//! about 16 nodes (48 DOFs) since it left it, more than the 48 columns that four wheels keep,
-//! so the second vehicle's columns were evicted and must be solved again: more column solves
-//! than the deck has DOFs is the proof that the cache evicted and refilled.
+//! Two paper vehicles cross example 2 meshed with 20 elements per span (2 m), the second
+//! 110 m behind the first. The deck has 61 nodes of 3 DOFs; when the second vehicle reaches a
+//! node, the first has used the columns of about 55 nodes since it left it, more than the 96
+//! columns that four wheels keep, so the second vehicle's columns were evicted and must be
+//! solved again: more column solves than the deck has DOFs is the proof that the cache evicted
+//! and refilled.
 use vbi_physics::{AccelerationInput, Simulation, SimulationConfig, SolvePath};
 
 /// Example 2 with a second paper vehicle starting at `x0` (its front axle; m).
 fn two_vehicles(x0: f64) -> SimulationConfig {
     let mut config = SimulationConfig::paper_example2();
+    config.bridge.elements_per_span = 20;
     let mut second = config.vehicles[0].clone();
     second.x0 = x0;
     config.vehicles.push(second);

@@ -249,7 +249,7 @@ fn form_flexibility(shapes: &[ContactShape], cache: &ColumnCache, work: &mut Con
                 }
                 let mut f = 0.0;
                 for (dof_d, w_d) in shapes[d].entries() {
-                    f += w_d * shapes[c].apply(cache.column(dof_d));
+                    f += w_d * cache.apply(&shapes[c], dof_d);
                 }
                 if f != 0.0 {
                     flexibility.push((d, f));
@@ -468,7 +468,7 @@ mod tests {
             for d in 0..m {
                 let mut f = 0.0;
                 for (dof_d, w_d) in shapes[d].entries() {
-                    f += w_d * shapes[c].apply(cache.column(dof_d));
+                    f += w_d * cache.apply(&shapes[c], dof_d);
                 }
                 flexibility[c * m + d] = f;
             }

@@ -30,7 +30,7 @@ use super::contact_system::{solve_contact_system, ContactCoupling, ContactWork};
 use crate::sparse::Cholesky;
 
 /// The cached columns of `A_b⁻¹`, one per bridge DOF under a wheel. Preallocated: filling a
-/// slot never allocates.
+/// slot allocates only for a support longer than the room given at construction.
 ///
 /// The column evicted is the one whose node is farthest along the deck from every wheel
 /// (given to [`ColumnCache::next_step_at`]; least recently used first without wheels). The
@@ -40,14 +40,27 @@ use crate::sparse::Cholesky;
 /// axles first (the front axle left them before the rear axle left those behind it) and
 /// solves them again for every axle once the wheelbase exceeds what the cache holds.
 ///
+/// Each slot stores only its column's support (the entries kept after truncation), pre-sized
+/// at construction to the room given: a slot costs its support, a few hundred entries on a
+/// long viaduct, not the bridge's length. The deck's DOFs come first (`deck_end`): the kept
+/// entries among them are stored as a dense window from the first to the last (the contact
+/// shapes read them in O(1)), the others (the piers') with their indices.
 #[derive(Debug)]
 pub struct ColumnCache {
-    n: usize,
     /// Position along the deck (X) of each DOF's node.
     dof_x: Vec<f64>,
-    columns: Vec<f64>,
-    support: Vec<u32>,
-    support_len: Vec<usize>,
+    /// A full-length column, the right-hand side and solution of a column solve.
+    scratch: Vec<f64>,
+    /// The DOFs `0..deck_end` are those of the deck.
+    deck_end: usize,
+    /// Per slot, its column on `start[s]..start[s] + window[s].len()` (below `deck_end`; 0
+    /// where an entry was dropped), its kept entries from `deck_end` on (`tail_index`,
+    /// ascending, and `tail_value`), and how many entries it keeps.
+    start: Vec<usize>,
+    window: Vec<Vec<f64>>,
+    tail_index: Vec<Vec<u32>>,
+    tail_value: Vec<Vec<f64>>,
+    kept: Vec<usize>,
     /// Per slot, the X range of the nodes of its column's support: outside it the column is
     /// exactly zero, so two contacts further apart have no flexibility between them.
     reach: Vec<(f64, f64)>,
@@ -71,15 +84,29 @@ impl ColumnCache {
         ColumnCache::with_positions(vec![0.0; n], capacity)
     }
 
-    /// A cache of `capacity` columns for the DOFs at positions `dof_x` along the deck.
+    /// A cache of `capacity` columns for the DOFs at positions `dof_x` along the deck, each
+    /// with room for a full column.
     pub fn with_positions(dof_x: Vec<f64>, capacity: usize) -> ColumnCache {
         let n = dof_x.len();
+        ColumnCache::with_room(dof_x, n, capacity, Room { window: n, tail: 0 })
+    }
+
+    /// A cache of `capacity` columns for the DOFs at positions `dof_x` along the deck, the
+    /// deck's DOFs being `0..deck_end`, each with `room` for its support (a longer support
+    /// makes its slot grow, which allocates; see [`support_room`]).
+    pub fn with_room(dof_x: Vec<f64>, deck_end: usize, capacity: usize, room: Room) -> ColumnCache {
+        let n = dof_x.len();
+        let deck_end = deck_end.min(n);
+        let (window, tail) = (room.window.min(deck_end), room.tail.min(n - deck_end));
         ColumnCache {
-            n,
             dof_x,
-            columns: vec![0.0; n * capacity],
-            support: vec![0; n * capacity],
-            support_len: vec![0; capacity],
+            scratch: vec![0.0; n],
+            deck_end,
+            start: vec![0; capacity],
+            window: (0..capacity).map(|_| Vec::with_capacity(window)).collect(),
+            tail_index: (0..capacity).map(|_| Vec::with_capacity(tail)).collect(),
+            tail_value: (0..capacity).map(|_| Vec::with_capacity(tail)).collect(),
+            kept: vec![0; capacity],
             reach: vec![(0.0, 0.0); capacity],
             slot_dof: vec![usize::MAX; capacity],
             slot_stamp: vec![0; capacity],
@@ -87,6 +114,23 @@ impl ColumnCache {
             stamp: 0,
             wheels: Vec::new(),
         }
+    }
+
+    /// The bytes the cache holds (its capacity, not what is filled).
+    pub fn bytes(&self) -> usize {
+        use std::mem::size_of;
+        let slots: usize = (0..self.window.len())
+            .map(|s| {
+                (self.window[s].capacity() + self.tail_value[s].capacity()) * size_of::<f64>()
+                    + self.tail_index[s].capacity() * size_of::<u32>()
+            })
+            .sum();
+        slots
+            + (self.dof_x.capacity() + self.scratch.capacity() + self.wheels.capacity())
+                * size_of::<f64>()
+            + self.dof_slot.capacity() * size_of::<u32>()
+            + self.reach.capacity() * size_of::<(f64, f64)>()
+            + self.slot_dof.len() * (3 * size_of::<usize>() + size_of::<u64>())
     }
 
     /// Starts a new step: columns used from now on are protected from eviction.
@@ -146,24 +190,41 @@ impl ColumnCache {
         if self.slot_dof[victim] != usize::MAX {
             self.dof_slot[self.slot_dof[victim]] = NO_SLOT;
         }
-        let column = &mut self.columns[victim * self.n..(victim + 1) * self.n];
+        let column = &mut self.scratch;
         column.iter_mut().for_each(|c| *c = 0.0);
         column[dof] = 1.0;
         factor.solve_in_place(column);
         let peak = column.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
-        let support = &mut self.support[victim * self.n..(victim + 1) * self.n];
-        let mut len = 0;
+        let keep = |c: f64| c.abs() > DROP_BELOW * peak;
         let mut reach = (f64::INFINITY, f64::NEG_INFINITY);
-        for (i, c) in column.iter_mut().enumerate() {
-            if c.abs() > DROP_BELOW * peak {
-                support[len] = i as u32;
-                len += 1;
+        let mut kept = 0;
+        for (i, &c) in column.iter().enumerate() {
+            if keep(c) {
+                kept += 1;
                 reach = (reach.0.min(self.dof_x[i]), reach.1.max(self.dof_x[i]));
-            } else {
-                *c = 0.0;
             }
         }
-        self.support_len[victim] = len;
+        let deck = &column[..self.deck_end];
+        let start = deck.iter().position(|&c| keep(c)).unwrap_or(0);
+        let end = deck.iter().rposition(|&c| keep(c)).map_or(start, |i| i + 1);
+        let window = &mut self.window[victim];
+        window.clear();
+        window.extend(
+            deck[start..end]
+                .iter()
+                .map(|&c| if keep(c) { c } else { 0.0 }),
+        );
+        let (tail_index, tail_value) = (&mut self.tail_index[victim], &mut self.tail_value[victim]);
+        tail_index.clear();
+        tail_value.clear();
+        for (i, &c) in column.iter().enumerate().skip(self.deck_end) {
+            if keep(c) {
+                tail_index.push(i as u32);
+                tail_value.push(c);
+            }
+        }
+        self.start[victim] = start;
+        self.kept[victim] = kept;
         self.reach[victim] = reach;
         self.slot_dof[victim] = dof;
         self.slot_stamp[victim] = self.stamp;
@@ -173,9 +234,25 @@ impl ColumnCache {
 
     /// The cached column of `dof` (call [`ColumnCache::ensure`] first).
     #[inline]
-    pub fn column(&self, dof: usize) -> &[f64] {
+    pub fn column(&self, dof: usize) -> Column<'_> {
         let s = self.dof_slot[dof] as usize;
-        &self.columns[s * self.n..(s + 1) * self.n]
+        Column {
+            start: self.start[s],
+            window: &self.window[s],
+            tail_index: &self.tail_index[s],
+            tail_value: &self.tail_value[s],
+            kept: self.kept[s],
+        }
+    }
+
+    /// `N·(column of dof)` for a contact shape N: [`ContactShape::apply`] to the full column,
+    /// to the bit (the same products, summed in the same order).
+    #[inline]
+    pub fn apply(&self, shape: &ContactShape, dof: usize) -> f64 {
+        let column = self.column(dof);
+        (0..shape.len)
+            .map(|k| shape.weights[k] * column.get(shape.dofs[k]))
+            .sum()
     }
 
     /// The X range outside which the cached column of `dof` is exactly zero.
@@ -189,12 +266,75 @@ impl ColumnCache {
     pub fn position(&self, dof: usize) -> f64 {
         self.dof_x[dof]
     }
+}
 
-    /// The indices of the entries kept in the cached column of `dof`.
+/// A cached column of `A_b⁻¹`: exactly zero outside its window and its tail.
+#[derive(Debug, Clone, Copy)]
+pub struct Column<'a> {
+    /// The index of the window's first entry.
+    pub start: usize,
+    /// The column on `start..start + window.len()`, 0 where an entry was dropped.
+    pub window: &'a [f64],
+    /// The kept entries after the deck's DOFs, ascending.
+    pub tail_index: &'a [u32],
+    pub tail_value: &'a [f64],
+    /// The number of entries kept.
+    pub kept: usize,
+}
+
+impl Column<'_> {
+    /// Entry `i` of the column.
     #[inline]
-    pub fn support(&self, dof: usize) -> &[u32] {
-        let s = self.dof_slot[dof] as usize;
-        &self.support[s * self.n..s * self.n + self.support_len[s]]
+    pub fn get(&self, i: usize) -> f64 {
+        match i.checked_sub(self.start) {
+            Some(k) if k < self.window.len() => self.window[k],
+            _ if self.tail_index.is_empty() => 0.0,
+            _ => self
+                .tail_index
+                .binary_search(&(i as u32))
+                .map_or(0.0, |k| self.tail_value[k]),
+        }
+    }
+}
+
+/// Room per cached column: for the window of its kept entries on the deck and for its kept
+/// entries after the deck.
+#[derive(Debug, Clone, Copy)]
+pub struct Room {
+    pub window: usize,
+    pub tail: usize,
+}
+
+/// Room for the support of a column: the longest window and tail of the columns at `sample`
+/// DOFs (one solve each), with a margin of a half.
+pub fn support_room(
+    factor: &mut Cholesky,
+    n: usize,
+    deck_end: usize,
+    sample: impl IntoIterator<Item = usize>,
+) -> Room {
+    let mut column = vec![0.0; n];
+    let mut room = Room { window: 0, tail: 0 };
+    for dof in sample {
+        column.iter_mut().for_each(|c| *c = 0.0);
+        column[dof] = 1.0;
+        factor.solve_in_place(&mut column);
+        let peak = column.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+        let keep = |c: &f64| c.abs() > DROP_BELOW * peak;
+        let deck = &column[..deck_end.min(n)];
+        let window = match (deck.iter().position(keep), deck.iter().rposition(keep)) {
+            (Some(first), Some(last)) => last + 1 - first,
+            _ => 0,
+        };
+        let tail = column[deck.len()..].iter().filter(|c| keep(c)).count();
+        room = Room {
+            window: room.window.max(window),
+            tail: room.tail.max(tail),
+        };
+    }
+    Room {
+        window: room.window + room.window / 2,
+        tail: room.tail + room.tail / 2,
     }
 }
 
@@ -218,15 +358,22 @@ pub fn correct_bridge(
                 continue;
             }
             let column = cache.column(dof);
-            let support = cache.support(dof);
-            if 2 * support.len() > x_b.len() {
-                // Short bridges: the column is nearly full, a contiguous pass is faster.
-                for (x, col) in x_b.iter_mut().zip(column) {
-                    *x -= s * col;
+            if 2 * column.kept > x_b.len() {
+                // Short bridges: the column is nearly full, a contiguous pass is faster (and
+                // subtracts s·0 outside the support, as the full column did).
+                for (i, x) in x_b.iter_mut().enumerate() {
+                    *x -= s * column.get(i);
                 }
             } else {
-                for &k in support {
-                    x_b[k as usize] -= s * column[k as usize];
+                // The entries kept, only: those of the window that are not 0, and the tail.
+                let window = &mut x_b[column.start..column.start + column.window.len()];
+                for (x, &c) in window.iter_mut().zip(column.window) {
+                    if c != 0.0 {
+                        *x -= s * c;
+                    }
+                }
+                for (&k, &c) in column.tail_index.iter().zip(column.tail_value) {
+                    x_b[k as usize] -= s * c;
                 }
             }
         }
@@ -261,8 +408,10 @@ mod tests {
             e[front - 5] = 1.0;
             factor.solve_in_place(&mut e);
             let column = cache.column(front - 5);
-            for &k in cache.support(front - 5) {
-                assert_eq!(column[k as usize], e[k as usize]);
+            for (k, &e) in e.iter().enumerate() {
+                if e.abs() > 1e-15 {
+                    assert_eq!(column.get(k), e);
+                }
             }
         }
         // Each node solved once, but the rear wheel's first five.

@@ -7,7 +7,7 @@ use std::ops::Range;
 
 use super::contact::ContactSpec;
 use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
-use super::low_rank::{correct_bridge, ColumnCache};
+use super::low_rank::{correct_bridge, support_room, ColumnCache};
 use super::{Counters, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
 use crate::config::{SimulationConfig, SolvePath};
@@ -17,6 +17,9 @@ use crate::newmark::NewmarkCoefficients;
 use crate::sparse::Cholesky;
 use crate::state::{Dofs, State};
 use crate::vehicle::Direction;
+
+/// Cached columns of `A_b⁻¹` per wheel (see [`ColumnCache`]).
+const COLUMNS_PER_WHEEL: usize = 24;
 
 /// A singular or non-finite linear system in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,7 +87,7 @@ impl StepOperator {
         let path = match config.solve_path {
             SolvePath::LowRank => {
                 let n_b = bridge.stiffness.n();
-                let factor = Cholesky::new(n_b, &bridge_lower, "bridge effective")?;
+                let mut factor = Cholesky::new(n_b, &bridge_lower, "bridge effective")?;
                 counters.numeric_factorizations += 1;
                 let vehicle_inverse = vehicle_effective
                     .iter()
@@ -112,7 +115,25 @@ impl StepOperator {
                 } else {
                     ContactOrder::Own
                 };
-                let mut cache = ColumnCache::with_positions(dof_x, (12 * wheels).min(n_b).max(1));
+                // Room per slot for the support of a column, from those of the nodes at every
+                // eighth of the deck; 24 columns per wheel hold those a paper vehicle's front
+                // axle solved until its rear axle needs them.
+                let deck = &mesh.deck_elements;
+                let sample = (0..=8)
+                    .filter(|_| !deck.is_empty())
+                    .map(|k| mesh.elements[deck[k * (deck.len() - 1) / 8]].nodes[0])
+                    .flat_map(|node| mesh.dofs[node].iter().flatten().copied());
+                // The deck's DOFs are numbered first (see `Mesh`): they end after those of its
+                // last node.
+                let deck_end = deck
+                    .iter()
+                    .flat_map(|&e| mesh.elements[e].nodes)
+                    .flat_map(|node| mesh.dofs[node].iter().flatten().copied())
+                    .max()
+                    .map_or(n_b, |d| d + 1);
+                let room = support_room(&mut factor, n_b, deck_end, sample);
+                let capacity = (COLUMNS_PER_WHEEL * wheels).min(n_b).max(1);
+                let mut cache = ColumnCache::with_room(dof_x, deck_end, capacity, room);
                 cache.reserve_wheels(contacts.len());
                 PathData::LowRank(Box::new(LowRankData {
                     factor,
