@@ -79,9 +79,10 @@ fn try_state(bytes: &[u8]) {
     let snap = Snapshot::deserialize(bytes, &vehicle_bridge::model::guid())
         .expect("the FMU accepted these bytes");
     // Restore it and continue as a master would (not for bridges of more than MAX_ELEMENTS
-    // finite elements: building one takes seconds, as intended, and the fuzzer's time is better
-    // spent on variety; tests/physics_edge_cases.rs and the benchmarks cover big bridges).
-    if elements(&snap) > MAX_ELEMENTS {
+    // finite elements or random roads of more than MAX_ROAD_SAMPLES samples: building them
+    // takes seconds, as intended, and the fuzzer's time is better spent on variety;
+    // tests/physics_edge_cases.rs and the benchmarks cover big bridges).
+    if elements(&snap) > MAX_ELEMENTS || state_road_samples(&snap) > MAX_ROAD_SAMPLES {
         for mut s in [state, again] {
             // SAFETY: states of this instance, freed once.
             no_fatal(
@@ -133,6 +134,23 @@ fn elements(snap: &Snapshot) -> i64 {
     let count = |vr| i64::from(snap.values.integer(vr));
     let spans = count(Vr::BridgeNSpans);
     spans * count(Vr::BridgeElementsPerSpan) + (spans + 1) * count(Vr::BridgeElementsPerPier)
+}
+
+/// The samples of the random road the state's parameters ask for (the two-axle vehicle's
+/// length is D1 + D2). A restore builds the simulation, and reading an output of a state
+/// without one builds it too.
+fn state_road_samples(snap: &Snapshot) -> f64 {
+    let real = |vr| snap.values.real(vr);
+    let deck = f64::from(snap.values.integer(Vr::BridgeNSpans)) * real(Vr::BridgeSpanLength);
+    road_samples(
+        real(Vr::RoadGd),
+        real(Vr::RoadNMax),
+        deck,
+        &[(
+            real(Vr::VehicleX0),
+            real(Vr::VehicleD1) + real(Vr::VehicleD2),
+        )],
+    )
 }
 
 /// The instance's current communication point, as the master would know it.

@@ -34,7 +34,6 @@ use vehicle_bridge::fmi2::types::*;
 use vehicle_bridge::model::variables::{Causality, VarType, Variable, VARIABLES};
 
 const MAX_ELEMENTS: i64 = 600;
-const MAX_ROAD_SAMPLES: f64 = 5e4;
 
 /// Texts a master may put in `road.profileFile`: none, missing files, a directory, devices.
 const STRINGS: &[&str] = &[
@@ -112,16 +111,17 @@ fn integer(f: &Fmu, name: &str) -> i64 {
     i64::from(i)
 }
 
-/// About the number of samples of the random road (the FMU's own count, see `road` in
-/// src/model/params.rs: the deck plus 210 m, dx = 1 / (8 nMax)); 0 for a smooth road.
-fn road_samples(f: &Fmu) -> f64 {
-    let gd = f.real("road.Gd");
-    if gd.is_nan() || gd <= 0.0 {
-        return 0.0;
-    }
+/// The samples of the random road this instance's parameters ask for (the two-axle vehicle's
+/// length is D1 + D2).
+fn instance_road_samples(f: &Fmu) -> f64 {
     let deck = integer(f, "bridge.nSpans") as f64 * f.real("bridge.spanLength");
-    let x0 = f.real("vehicle.x0").abs();
-    (deck.max(x0) + x0 + 250.0) * 8.0 * f.real("road.nMax").abs()
+    let length = f.real("vehicle.D1") + f.real("vehicle.D2");
+    road_samples(
+        f.real("road.Gd"),
+        f.real("road.nMax"),
+        deck,
+        &[(f.real("vehicle.x0"), length)],
+    )
 }
 
 fuzz_target!(|data: &[u8]| {
@@ -137,7 +137,7 @@ fuzz_target!(|data: &[u8]| {
     let spans = integer(&f, "bridge.nSpans");
     let elements = spans * integer(&f, "bridge.elementsPerSpan")
         + (spans + 1) * integer(&f, "bridge.elementsPerPier");
-    if elements > MAX_ELEMENTS || road_samples(&f) > MAX_ROAD_SAMPLES {
+    if elements > MAX_ELEMENTS || instance_road_samples(&f) > MAX_ROAD_SAMPLES {
         return;
     }
     // SAFETY: live instance.

@@ -43,10 +43,10 @@
 //! vehicles of more than `MAX_AXLES` axles or `MAX_DOFS` degrees of freedom in all (a vehicle
 //! file is parsed here first with `vehicle_file::parse`, validated, and its axles and DOFs
 //! counted car by car on the assembled models, a moving force's without assembling it). The
-//! FMU's own limits (1000 axles per moving force, 100 cars per train) allow vehicles whose dense
-//! matrices cost seconds: natively (`--profile ci`) a moving force of 1000 axles (2000 DOFs)
-//! assembles in 23 s, and one of 500 axles takes 1.7 s per 1 ms step, while the AVE S-103
-//! (32 axles, 136 DOFs) takes 0.2 ms. At most `MAX_STEPS` steps of `fuzz_step(solver.dt)`,
+//! FMU's own limits (500 axles per moving force, 50 cars per train) allow vehicles whose dense
+//! matrices cost most of a second natively (`--profile ci`: 500 axles assemble in 0.77 s and
+//! step in 15 ms per 1 ms step; docs/vehicles.md) and far more under AddressSanitizer, while
+//! the AVE S-103 (32 axles, 136 DOFs) takes 0.2 ms. At most `MAX_STEPS` steps of `fuzz_step(solver.dt)`,
 //! `MAX_RESTORES` fmi2SetFMUstate and `MAX_RESETS` fmi2Reset calls (each may rebuild the
 //! simulation) and `MAX_OPS` call bytes are run per input.
 #![no_main]
@@ -56,7 +56,7 @@ mod fmi_support;
 
 use fmi_support::slot_input::*;
 use fmi_support::standard::{allowed_outcome, fmu_allows, phase, Allowed};
-use fmi_support::{fuzz_step, with_valid_header, Fmu, Record};
+use fmi_support::{fuzz_step, road_samples, with_valid_header, Fmu, Record, MAX_ROAD_SAMPLES};
 use libfuzzer_sys::fuzz_target;
 use std::ffi::{CStr, CString};
 use std::path::PathBuf;
@@ -71,7 +71,6 @@ use vehicle_bridge::model::vehicle_file;
 use vehicle_bridge::model::Phase;
 
 const MAX_ELEMENTS: i64 = 600;
-const MAX_ROAD_SAMPLES: f64 = 5e4;
 const MAX_AXLES: usize = 40;
 const MAX_DOFS: usize = 180;
 const MAX_STEPS: usize = 8;
@@ -299,22 +298,10 @@ fn within_bounds(f: &Fmu, layout: &Layout, known: &dyn Fn(&str) -> Option<Vec<u8
         }
         vehicles.push((x0, length(&kind)));
     }
+    let deck = spans as f64 * real(f, vr_of(layout, "bridge.spanLength"));
     let gd = real(f, vr_of(layout, "road.Gd"));
-    if gd > 0.0 {
-        let deck = spans as f64 * real(f, vr_of(layout, "bridge.spanLength"));
-        let x_start = vehicles
-            .iter()
-            .map(|(x0, len)| x0.min(0.0) - len)
-            .fold(0.0, f64::min)
-            - 10.0;
-        let x_end = vehicles.iter().map(|v| v.0).fold(deck, f64::max) + 200.0;
-        let samples = (x_end - x_start) * 8.0 * real(f, vr_of(layout, "road.nMax"));
-        // NaN (a length the FMU refuses) counts as too many.
-        if samples.is_nan() || samples > MAX_ROAD_SAMPLES {
-            return false;
-        }
-    }
-    true
+    let n_max = real(f, vr_of(layout, "road.nMax"));
+    road_samples(gd, n_max, deck, &vehicles) <= MAX_ROAD_SAMPLES
 }
 
 /// Every Real output of `layout`: the status and the bit patterns.

@@ -38,6 +38,32 @@ pub fn fuzz_step(dt: f64) -> f64 {
     }
 }
 
+/// Random-road samples above which a fuzz target does not build the simulation: 1000
+/// harmonics per sample, 5e4 samples take about 0.5 s under AddressSanitizer.
+pub const MAX_ROAD_SAMPLES: f64 = 5e4;
+
+/// The samples of the random road the FMU synthesizes (`road` in src/model/params.rs): from
+/// 10 m behind the last axle of the vehicle furthest back to 200 m past the deck or the
+/// furthest vehicle, every dx = 1 / (8 nMax); 0 for a smooth road (Gd <= 0), infinite for a
+/// NaN. `vehicles`: (x0 of the first axle, length from the first axle to the last).
+pub fn road_samples(gd: f64, n_max: f64, deck: f64, vehicles: &[(f64, f64)]) -> f64 {
+    if gd.is_nan() || gd <= 0.0 {
+        return 0.0;
+    }
+    let x_start = vehicles
+        .iter()
+        .map(|&(x0, length)| x0.min(0.0) - length)
+        .fold(0.0, f64::min)
+        - 10.0;
+    let x_end = vehicles.iter().map(|v| v.0).fold(deck, f64::max) + 200.0;
+    let samples = (x_end - x_start) * 8.0 * n_max.abs();
+    if samples.is_nan() {
+        f64::INFINITY
+    } else {
+        samples
+    }
+}
+
 /// Header length of a serialized FMU state (magic 8, version 4, GUID 38, length 8,
 /// checksum 8).
 pub const STATE_HEADER: usize = 66;
