@@ -5,8 +5,12 @@
 //! cause was a defect of the FMU, not of the harness: with finely meshed piers the Rayleigh
 //! damping's subspace iteration settles at round-off (about 1e-10 of the frequencies) and never
 //! met its 1e-12 rule, so after 500 iterations (0.25 s natively) such a bridge was refused with
-//! "eigen solve ... did not converge", for any damping ratio > 0. It now stops when the values
-//! stay within 1e-9 for 10 iterations (crates/physics/src/damping.rs; the frequencies are
+//! "eigen solve ... did not converge", for any damping ratio > 0. The parameters target's
+//! one-hour run then timed out on 81 elements per pier (fuzz/seeds/parameters/fine_piers.bin),
+//! where the values still jittered by more than a stopping rule at round-off allowed, and 140
+//! elements per pier were refused natively. The cause was the projected stiffness Zᵀ K Z,
+//! whose product with K cancels; it is now Bathe's Zᵀ (M X), and the values settle in 5
+//! iterations up to 600 elements per pier (crates/physics/src/damping.rs; the frequencies are
 //! checked against a dense solve in crates/physics/tests/verification_structure.rs).
 //!
 //! This test keeps both halves: the seed's state is refused for what is really wrong with it
@@ -40,14 +44,21 @@ fn the_state_is_refused_for_its_mesh_not_for_the_eigen_solve() {
 
 #[test]
 fn finely_meshed_piers_with_damping_initialize_and_step() {
-    let f = Fmu::in_init("regression_eigen_floor_user");
-    f.ok(f.set_integer("bridge.elementsPerPier", 68));
-    f.ok(f.set_real("bridge.dampingRatio", 0.02));
-    assert_eq!(f.exit_init(), fmi2Status::fmi2OK, "{:?}", f.errors());
-    for k in 0..10 {
-        f.ok(f.step(k as f64 * 1e-3, 1e-3));
+    for elements in [68, 81, 140] {
+        let f = Fmu::in_init("regression_eigen_floor_user");
+        f.ok(f.set_integer("bridge.elementsPerPier", elements));
+        f.ok(f.set_real("bridge.dampingRatio", 0.02));
+        assert_eq!(
+            f.exit_init(),
+            fmi2Status::fmi2OK,
+            "{elements}: {:?}",
+            f.errors()
+        );
+        for k in 0..10 {
+            f.ok(f.step(k as f64 * 1e-3, 1e-3));
+        }
+        assert!(f.real("sensor[2].w").is_finite());
     }
-    assert!(f.real("sensor[2].w").is_finite());
 }
 
 /// The same cause behind the limit docs/validation.md used to state: example 1 (one 40 m span

@@ -7,15 +7,14 @@
 //! dense solve.
 //!
 //! Stopping: the wanted eigenvalues change by at most 1e-12 of themselves from one iteration to
-//! the next, or, when round-off keeps them from settling that far, they have stayed within
-//! `FLOOR_CHANGE` of themselves for `FLOOR_ITERATIONS` iterations in a row. The second rule is
-//! for stiff, finely meshed bridges: with 68 elements per 15 m pier the axial stiffness of an
-//! element (EA/L ≈ 1.8e11 N/m) against the deck's bending leaves the Ritz values jittering at
-//! about 1e-10 of themselves after the fifth iteration, so the first rule never held and such a
-//! bridge was refused after 500 iterations. Ten digits of ω are far more than the Rayleigh
-//! coefficients need. Where the values converge by a factor of 3 or more per iteration (Ritz
-//! values converge like (λᵢ/λ_{p+1})², with p = max(2·count, count + 8) vectors) the first rule
-//! holds before the second and the result is what it was before the second rule existed.
+//! the next. The projected stiffness is Bathe's `Zᵀ·(M X)`, which equals `Zᵀ K Z` because
+//! `Z = K⁻¹ M X`, without the product with K: on stiff, finely meshed bridges (68 elements per
+//! 15 m pier, EA/L ≈ 1.8e11 N/m per pier element against the deck's bending) that product
+//! cancelled and left the Ritz values jittering at about 1e-10 of themselves, so the 1e-12
+//! rule never held and the bridge was refused after 500 iterations. With `Zᵀ·(M X)` they
+//! settle in 5 iterations up to 600 elements per pier. As a safety net the iteration also stops
+//! when they have stayed within `FLOOR_CHANGE` of themselves for `FLOOR_ITERATIONS` iterations
+//! in a row: ten digits of ω are far more than the Rayleigh coefficients need.
 use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::assembly::BridgeMatrices;
@@ -73,20 +72,18 @@ pub fn natural_frequencies(
     let mut column = vec![0.0; n];
     let mut settled = 0;
     for iteration in 1..=MAX_ITERATIONS {
-        // Z = K⁻¹ M X.
+        // Y = M X, Z = K⁻¹ Y.
+        let y = apply(&bridge.mass, &x);
         let mut z = DMatrix::<f64>::zeros(n, p);
         for j in 0..p {
-            column.iter_mut().for_each(|c| *c = 0.0);
-            bridge
-                .mass
-                .mul_add(1.0, x.column(j).as_slice(), &mut column);
+            column.copy_from_slice(y.column(j).as_slice());
             k_factor.solve_in_place(&mut column);
             z.column_mut(j).copy_from_slice(&column);
         }
-        // Projected pencil K_r = Zᵀ K Z, M_r = Zᵀ M Z.
-        let kz = apply(&bridge.stiffness, &z);
+        // Projected pencil K_r = Zᵀ K Z = Zᵀ Y (Bathe: no product with K, whose axial terms
+        // would cancel in it), M_r = Zᵀ M Z.
         let mz = apply(&bridge.mass, &z);
-        let k_r = symmetrize(z.transpose() * kz);
+        let k_r = symmetrize(z.transpose() * &y);
         let m_r = symmetrize(z.transpose() * mz);
         let (values, vectors) =
             generalized_symmetric_eigen(&k_r, &m_r).ok_or(PhysicsError::NotPositiveDefinite {

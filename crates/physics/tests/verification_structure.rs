@@ -140,11 +140,13 @@ fn portal_frame_sway_stiffness() {
     );
 }
 
-/// Example 2's frame with 68 elements per 15 m pier: the subspace iteration's Ritz values settle
-/// at about 1e-10 of themselves (round-off: each pier element's axial stiffness EA/L ≈ 1.8e11 N/m
-/// against the deck's bending), where the 1e-12 rule alone never held and the bridge was refused
-/// after 500 iterations (found by fuzzing, docs/reliability.md). The two lowest frequencies
-/// equal those of a dense solve of the whole pencil to 1e-9 of themselves: the largest
+/// Example 2's frame with 68 elements per 15 m pier: with the projected stiffness formed as
+/// Zᵀ K Z the Ritz values jittered at about 1e-10 of themselves (each pier element's axial
+/// stiffness EA/L ≈ 1.8e11 N/m against the deck's bending cancels in the product), the 1e-12
+/// rule never held and the bridge was refused after 500 iterations (found by fuzzing,
+/// docs/reliability.md); Bathe's Zᵀ (M X) settles. The two lowest frequencies equal those of a
+/// dense solve of the whole pencil to 1e-9 of themselves (the dense solve's own rounding on
+/// this conditioning is of that order; measured 8.8e-11 and 2e-12): the largest
 /// eigenvalues μ = 1/ω² of L⁻¹ M L⁻ᵀ (K = L Lᵀ, nalgebra's Cholesky and symmetric eigen, an
 /// independent method), which a dense solve gets to about 1e-15 of μ₁ and so of ω₁².
 #[test]
