@@ -9,6 +9,8 @@
 # cargo-fuzz passes -Z flags (-Zsanitizer=address) that only nightly rustc accepts;
 # RUSTC_BOOTSTRAP=1 lets the stable toolchain accept them (its sanitizer runtimes ship with
 # rust-std). The corpus grown during a run goes to a temporary folder, not into git.
+# FUZZ_LOGS=DIR keeps each target's libFuzzer log as DIR/<target>.log (for the figures of a
+# long run: executions, edges, corpus, peak RSS); without it the logs go with the folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET="${1:-60}"
@@ -29,7 +31,8 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 for t in "${TARGETS[@]}"; do
     mkdir -p "$WORK/$t"
-    log="$WORK/$t.log"
+    log="${FUZZ_LOGS:-$WORK}/$t.log"
+    mkdir -p "$(dirname "$log")"
     echo "fuzz: $t for ${SECONDS_PER_TARGET} s"
     # -rss_limit_mb: an input that makes the FMU allocate GBs is a bug (reported as a crash).
     # -timeout: one input running > 30 s (a hang) is a bug too.
