@@ -6,6 +6,7 @@
 //! cargo bench --bench step_time -- --quick      # or VB_BENCH_QUICK=1: a smoke run (seconds)
 //! cargo bench --bench step_time -- --filter 300 # only cases whose name contains "300"
 //! cargo bench --bench step_time -- --path lowrank  # only one solve path (lowrank|monolithic)
+//! cargo bench --bench step_time -- --filter dense   # the dense/sparse bridge-solve crossover
 //! ```
 //!
 //! No dependencies: a hand-written harness with `std::time::Instant`. Each case is built once
@@ -22,8 +23,8 @@ use vbi_physics::mesh::W;
 use vbi_physics::sparse::Cholesky;
 use vbi_physics::vehicle::{trains, HslmA, RailCarParams, TrainParams};
 use vbi_physics::{
-    AccelerationInput, BridgeConfig, Simulation, SimulationConfig, SolvePath, VehicleConfig,
-    VehicleKind,
+    AccelerationInput, BridgeConfig, BridgeSolve, Simulation, SimulationConfig, SolvePath,
+    VehicleConfig, VehicleKind,
 };
 
 const A0: f64 = -2.0;
@@ -443,6 +444,53 @@ fn phases(spans: usize, reps: usize) {
     );
 }
 
+/// The paper's example 2 case (5 s, a fresh simulation per run) on its bridge meshed with
+/// `elements_per_span` elements per span, the bridge solved `how`: DOFs and the best time per
+/// step of `runs` runs (alternated by the caller with the other solve).
+fn ex2_mesh(elements_per_span: usize, how: BridgeSolve, steps: usize) -> (usize, f64) {
+    let mut cfg = SimulationConfig::paper_example2();
+    cfg.bridge.elements_per_span = elements_per_span;
+    cfg.bridge_solve = how;
+    let dt = cfg.dt;
+    let mut sim = Simulation::new(cfg).expect("build");
+    let inputs = [AccelerationInput::held(A0)];
+    let t = Instant::now();
+    run_steps(&mut sim, &inputs, steps, dt);
+    (
+        sim.mesh().n_free,
+        t.elapsed().as_secs_f64() * 1e6 / steps as f64,
+    )
+}
+
+/// Dense against sparse bridge solve on example 2 under mesh refinement: where `Auto` should
+/// switch (`vbi_physics::bridge_solve::DENSE_UP_TO`).
+fn dense_crossover(quick: bool) {
+    let (runs, steps) = if quick { (2, 500) } else { (7, 5000) };
+    println!();
+    println!("Bridge solve, dense against sparse (example 2's 5 s case, best of {runs} alternated runs):");
+    println!("| el/span |   DOFs |      dense |     sparse | sparse/dense |");
+    println!("|---------|--------|------------|------------|--------------|");
+    for elements in [6, 8, 10, 12, 16, 24] {
+        let (mut dense, mut sparse) = (f64::MAX, f64::MAX);
+        let mut dofs = 0;
+        for _ in 0..runs {
+            let (n, d) = ex2_mesh(elements, BridgeSolve::Dense, steps);
+            let (_, s) = ex2_mesh(elements, BridgeSolve::Sparse, steps);
+            (dofs, dense, sparse) = (n, dense.min(d), sparse.min(s));
+        }
+        println!(
+            "| {elements:>7} | {dofs:>6} | {:>10} | {:>10} | {:>12.2} |",
+            fmt_time(dense),
+            fmt_time(sparse),
+            sparse / dense
+        );
+    }
+    println!(
+        "(Auto is dense up to {} DOFs)",
+        vbi_physics::bridge_solve::DENSE_UP_TO
+    );
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let quick = args.iter().any(|a| a == "--quick")
@@ -588,6 +636,9 @@ fn main() {
                 o.us_per_step * 1e3 / o.dofs as f64
             );
         }
+    }
+    if keep("dense") || filter.is_none() {
+        dense_crossover(quick);
     }
     if keep("phases") || filter.is_none() {
         println!();

@@ -1,6 +1,7 @@
 //! Simulation configuration: the bridge, the vehicles, the integrator. Defaults are the
 //! paper's example 2 (the contract's defaults). [`SimulationConfig::validate`] checks every
 //! number against its allowed range, naming it by its typed id [`Param`].
+use super::bridge_solve::BridgeSolve;
 use super::error::check::{count, out_of_range, positive, positive_max};
 use super::error::{Param, PhysicsError, SectionField};
 use super::newmark::NewmarkParams;
@@ -120,6 +121,9 @@ pub struct SimulationConfig {
     pub roughness: RoadProfile,
     /// Linear solver path.
     pub solve_path: SolvePath,
+    /// How the low-rank path solves with the bridge's effective matrix (dense for small
+    /// bridges by default).
+    pub bridge_solve: BridgeSolve,
 }
 
 impl Default for SimulationConfig {
@@ -140,6 +144,7 @@ impl SimulationConfig {
             contact_continuous: true,
             roughness: RoadProfile::Flat,
             solve_path: SolvePath::LowRank,
+            bridge_solve: BridgeSolve::Auto,
         }
     }
 

@@ -31,6 +31,7 @@
 #![forbid(unsafe_code)]
 
 pub mod assembly;
+pub mod bridge_solve;
 pub mod config;
 pub mod coupled;
 pub mod damping;
@@ -46,6 +47,7 @@ pub mod sparse;
 pub mod state;
 pub mod vehicle;
 
+pub use bridge_solve::BridgeSolve;
 pub use config::{BridgeConfig, Section, SimulationConfig, SolvePath};
 pub use coupled::{AccelerationInput, Counters, Simulation};
 pub use error::{Param, PhysicsError};

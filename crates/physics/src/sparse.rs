@@ -1,8 +1,9 @@
 //! Sparse symmetric matrices of the bridge and their Cholesky factorization (faer).
 //!
-//! The fill-reducing ordering (AMD) and the symbolic factorization are computed once for the
-//! bridge's sparsity pattern; a numeric factorization is redone only when the step length or
-//! the parameters change. Solves use a scratch buffer allocated once, so they never allocate.
+//! The fill-reducing ordering (AMD) and the symbolic factorization are computed once for a
+//! sparsity pattern ([`Cholesky::new`]) and shared by the factorizations of other matrices of
+//! the same pattern ([`Cholesky::with_pattern_of`]: the bridge's effective matrix for another
+//! step length). Solves use a scratch buffer allocated once, so they never allocate.
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
@@ -11,6 +12,7 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Conj, MatMut, Par, Side};
+use std::sync::Arc;
 
 use super::error::PhysicsError;
 
@@ -91,10 +93,34 @@ impl Csc {
     }
 }
 
+/// The lower triangle of an `n × n` matrix from its entries (duplicates summed).
+fn lower_matrix(
+    n: usize,
+    lower: &[(usize, usize, f64)],
+    matrix: &'static str,
+) -> Result<SparseColMat<usize, f64>, PhysicsError> {
+    let triplets: Vec<Triplet<usize, usize, f64>> = lower
+        .iter()
+        .map(|&(row, col, val)| Triplet { row, col, val })
+        .collect();
+    SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
+        .map_err(|_| PhysicsError::NotPositiveDefinite { matrix })
+}
+
+/// The column pointers and row indices of a matrix.
+fn pattern_of(a: &SparseColMat<usize, f64>) -> (Vec<usize>, Vec<usize>) {
+    let s = a.symbolic();
+    (s.col_ptr().to_vec(), s.row_idx().to_vec())
+}
+
 /// A sparse Cholesky factorization `A = L Lᵀ` of a symmetric positive definite matrix, with
 /// its scratch space, ready for allocation-free solves.
 pub struct Cholesky {
-    symbolic: SymbolicCholesky<usize>,
+    /// The ordering and the symbolic factorization, shared with the factors of the same
+    /// pattern.
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    /// The pattern of the factorized matrix's lower triangle (column pointers, row indices).
+    pattern: Arc<(Vec<usize>, Vec<usize>)>,
     values: Vec<f64>,
     scratch: MemBuffer,
 }
@@ -115,12 +141,7 @@ impl Cholesky {
         lower: &[(usize, usize, f64)],
         matrix: &'static str,
     ) -> Result<Cholesky, PhysicsError> {
-        let triplets: Vec<Triplet<usize, usize, f64>> = lower
-            .iter()
-            .map(|&(row, col, val)| Triplet { row, col, val })
-            .collect();
-        let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
-            .map_err(|_| PhysicsError::NotPositiveDefinite { matrix })?;
+        let a = lower_matrix(n, lower, matrix)?;
         let symbolic = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Lower,
@@ -128,6 +149,35 @@ impl Cholesky {
             CholeskySymbolicParams::default(),
         )
         .map_err(|_| PhysicsError::NotPositiveDefinite { matrix })?;
+        Cholesky::numeric(Arc::new(symbolic), Arc::new(pattern_of(&a)), &a, matrix)
+    }
+
+    /// Factorizes another matrix, given as for [`Cholesky::new`], with this factor's ordering
+    /// and symbolic factorization when its pattern is the same (the numeric factorization
+    /// only), or from scratch when it is not.
+    pub fn with_pattern_of(
+        &self,
+        lower: &[(usize, usize, f64)],
+        matrix: &'static str,
+    ) -> Result<Cholesky, PhysicsError> {
+        let a = lower_matrix(self.n(), lower, matrix)?;
+        if pattern_of(&a) != *self.pattern {
+            return Cholesky::new(self.n(), lower, matrix);
+        }
+        Cholesky::numeric(self.symbolic.clone(), self.pattern.clone(), &a, matrix)
+    }
+
+    /// True when `other` shares this factor's symbolic factorization.
+    pub fn shares_symbolic_with(&self, other: &Cholesky) -> bool {
+        Arc::ptr_eq(&self.symbolic, &other.symbolic)
+    }
+
+    fn numeric(
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        pattern: Arc<(Vec<usize>, Vec<usize>)>,
+        a: &SparseColMat<usize, f64>,
+        matrix: &'static str,
+    ) -> Result<Cholesky, PhysicsError> {
         let factor_req =
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
         let solve_req = symbolic.solve_in_place_scratch::<f64>(1, Par::Seq);
@@ -135,9 +185,10 @@ impl Cholesky {
         let mut chol = Cholesky {
             values: vec![0.0; symbolic.len_val()],
             symbolic,
+            pattern,
             scratch,
         };
-        chol.refactor(&a, matrix)?;
+        chol.refactor(a, matrix)?;
         Ok(chol)
     }
 

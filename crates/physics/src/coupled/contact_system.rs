@@ -380,12 +380,13 @@ fn form_system(coupling: &ContactCoupling, band: Band, work: &mut ContactWork) {
 mod tests {
     use super::super::dense::lu_solve_in_place;
     use super::*;
+    use crate::bridge_solve::BridgeFactor;
     use crate::sparse::Cholesky;
     use crate::vehicle::Direction;
 
     /// A chain of `n` DOFs 1 m apart with the effective matrix tridiag(−1, 4, −1): its inverse
     /// decays by 2 − √3 per metre, so a column reaches about 31 m before the cache drops it.
-    fn chain(n: usize) -> Cholesky {
+    fn chain(n: usize) -> BridgeFactor {
         let mut lower = Vec::new();
         for i in 0..n {
             lower.push((i, i, 4.0));
@@ -393,7 +394,7 @@ mod tests {
                 lower.push((i, i - 1, -1.0));
             }
         }
-        Cholesky::new(n, &lower, "test chain").unwrap()
+        BridgeFactor::Sparse(Cholesky::new(n, &lower, "test chain").unwrap())
     }
 
     /// A linear shape at `x` on the chain (no entries for `None`: off the deck).

@@ -51,13 +51,13 @@ impl Simulation {
     /// Locates every wheel at the end of the substep (the start positions are in
     /// `work.positions`), handles deck-end crossings and sets the contact shapes and targets.
     pub(super) fn update_contacts(&mut self) {
-        let deck_length = self.mesh.deck_length();
+        let deck_length = self.model.mesh.deck_length();
         let mut crossed = false;
-        for (c, spec) in self.contacts.iter().enumerate() {
-            let block = &self.vehicles[spec.vehicle];
+        for (c, spec) in self.model.contacts.iter().enumerate() {
+            let block = &self.model.vehicles[spec.vehicle];
             let x_start = self.work.positions[c];
             let x = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
-            let shape = shape_at(&self.mesh, x, spec.direction);
+            let shape = shape_at(&self.model.mesh, x, spec.direction);
             let on_deck = shape.is_some();
             let contact = &mut self.state.contacts[c];
             if on_deck != contact.on_deck {
@@ -66,19 +66,19 @@ impl Simulation {
                 } else {
                     deck_length
                 };
-                let end_shape = shape_at(&self.mesh, end, spec.direction).unwrap_or_default();
+                let end_shape = shape_at(&self.model.mesh, end, spec.direction).unwrap_or_default();
                 let deck = end_shape.apply(&self.state.bridge.d);
                 // Road displacement under the wheel before and after, and the spring
                 // elongation before, all at the substep start.
                 let (road_before, road_after) = if on_deck { (0.0, deck) } else { (deck, 0.0) };
                 let roughness = match spec.direction {
-                    Direction::Vertical => self.config.roughness.elevation(end),
+                    Direction::Vertical => self.model.config.roughness.elevation(end),
                     Direction::Longitudinal => 0.0,
                 };
                 let wheel =
                     self.state.vehicles[spec.vehicle].dofs.d[spec.vehicle_dof - block.offset];
                 let g_before = wheel - road_before - contact.offset - roughness;
-                if self.config.contact_continuous {
+                if self.model.config.contact_continuous {
                     contact.offset += road_before - road_after;
                 }
                 let g_after = wheel - road_after - contact.offset - roughness;
@@ -117,7 +117,7 @@ impl Simulation {
             self.work.shapes[c] = shape.unwrap_or_default();
             self.work.targets[c] = contact.offset
                 + match spec.direction {
-                    Direction::Vertical => self.config.roughness.elevation(x),
+                    Direction::Vertical => self.model.config.roughness.elevation(x),
                     Direction::Longitudinal => 0.0,
                 };
         }

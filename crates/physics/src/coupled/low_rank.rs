@@ -27,7 +27,7 @@
 //! only the contacts of one car; its solve is linear in the number of axles.
 use super::contact::ContactShape;
 use super::contact_system::{solve_contact_system, ContactCoupling, ContactWork};
-use crate::sparse::Cholesky;
+use crate::bridge_solve::BridgeFactor;
 
 /// The cached columns of `A_b⁻¹`, one per bridge DOF under a wheel. Preallocated: filling a
 /// slot allocates only for a support longer than the room given at construction.
@@ -165,7 +165,7 @@ impl ColumnCache {
     }
 
     /// Makes sure the column of `dof` is cached; returns the number of solves done (0 or 1).
-    pub fn ensure(&mut self, dof: usize, factor: &mut Cholesky) -> u64 {
+    pub fn ensure(&mut self, dof: usize, factor: &mut BridgeFactor) -> u64 {
         let slot = self.dof_slot[dof];
         if slot != NO_SLOT {
             self.slot_stamp[slot as usize] = self.stamp;
@@ -191,9 +191,7 @@ impl ColumnCache {
             self.dof_slot[self.slot_dof[victim]] = NO_SLOT;
         }
         let column = &mut self.scratch;
-        column.iter_mut().for_each(|c| *c = 0.0);
-        column[dof] = 1.0;
-        factor.solve_in_place(column);
+        factor.column_into(dof, column);
         let peak = column.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
         let keep = |c: f64| c.abs() > DROP_BELOW * peak;
         let mut reach = (f64::INFINITY, f64::NEG_INFINITY);
@@ -308,7 +306,7 @@ pub struct Room {
 /// Room for the support of a column: the longest window and tail of the columns at `sample`
 /// DOFs (one solve each), with a margin of a half.
 pub fn support_room(
-    factor: &mut Cholesky,
+    factor: &mut BridgeFactor,
     n: usize,
     deck_end: usize,
     sample: impl IntoIterator<Item = usize>,
@@ -316,9 +314,7 @@ pub fn support_room(
     let mut column = vec![0.0; n];
     let mut room = Room { window: 0, tail: 0 };
     for dof in sample {
-        column.iter_mut().for_each(|c| *c = 0.0);
-        column[dof] = 1.0;
-        factor.solve_in_place(&mut column);
+        factor.column_into(dof, &mut column);
         let peak = column.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
         let keep = |c: &f64| c.abs() > DROP_BELOW * peak;
         let deck = &column[..deck_end.min(n)];
@@ -384,6 +380,7 @@ pub fn correct_bridge(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sparse::Cholesky;
 
     #[test]
     fn a_wheel_finds_the_columns_of_the_wheel_ahead() {
@@ -396,7 +393,7 @@ mod tests {
         for i in 1..n {
             lower.extend([(i, i, 4.0), (i, i - 1, -1.0)]);
         }
-        let mut factor = Cholesky::new(n, &lower, "test chain").unwrap();
+        let mut factor = BridgeFactor::Sparse(Cholesky::new(n, &lower, "test chain").unwrap());
         let mut cache = ColumnCache::with_positions((0..n).map(|i| i as f64).collect(), 8);
         let mut solves = 0;
         for front in 5..n {

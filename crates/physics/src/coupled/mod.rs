@@ -97,15 +97,29 @@ struct Workspace {
     predictor_damping: Vec<f64>,
 }
 
+/// What the simulation is of, fixed from its build: the configuration, the bridge's mesh and
+/// matrices, its damping, the vehicles and their contacts. Step operators are built for it and
+/// step it.
+#[derive(Debug)]
+pub struct Model {
+    /// The configuration it was built from.
+    pub config: SimulationConfig,
+    /// The bridge's finite elements and DOF numbering.
+    pub mesh: Mesh,
+    /// The bridge's stiffness and mass matrices.
+    pub bridge: BridgeMatrices,
+    /// The bridge's Rayleigh damping coefficients.
+    pub rayleigh: Rayleigh,
+    /// The vehicles, with where their DOFs and contacts start.
+    pub vehicles: Vec<VehicleBlock>,
+    /// Every wheel's contacts (vertical and longitudinal), vehicle after vehicle.
+    pub contacts: Vec<ContactSpec>,
+}
+
 /// A running simulation of the finite-element scheme.
 #[derive(Debug)]
 pub struct Simulation {
-    config: SimulationConfig,
-    mesh: Mesh,
-    bridge: BridgeMatrices,
-    rayleigh: Rayleigh,
-    vehicles: Vec<VehicleBlock>,
-    contacts: Vec<ContactSpec>,
+    model: Model,
     operator: StepOperator,
     /// An operator for a substep length other than dt (uneven communication steps).
     other_operator: Option<StepOperator>,
@@ -185,16 +199,23 @@ impl Simulation {
             offset += n;
         }
         let mut counters = Counters::default();
-        let operator = StepOperator::new(
-            &config,
-            &mesh,
-            &bridge,
+        let model = Model {
+            config,
+            mesh,
+            bridge,
             rayleigh,
-            &vehicles,
-            &contacts,
-            config.dt,
-            &mut counters,
-        )?;
+            vehicles,
+            contacts,
+        };
+        let operator = StepOperator::new(&model, model.config.dt, &mut counters, None)?;
+        let Model {
+            config,
+            mesh,
+            bridge,
+            vehicles,
+            contacts,
+            ..
+        } = &model;
         let n_b = mesh.n_free;
         let m = contacts.len();
         let work = Workspace {
@@ -235,19 +256,14 @@ impl Simulation {
                 })
                 .collect(),
         };
-        let mut masses = crossing::MassInverses::new(&bridge, &vehicles)?;
-        initial.bridge.a = initial_bridge_acceleration(&mesh, &contacts, &initial, &mut masses);
+        let mut masses = crossing::MassInverses::new(bridge, vehicles)?;
+        initial.bridge.a = initial_bridge_acceleration(mesh, contacts, &initial, &mut masses);
         let impulses = vec![0.0; contacts.len()];
         let extremes = vec![ForceExtremes::CLEARED; contacts.len()];
         Ok(Simulation {
             impulses,
             extremes,
-            config,
-            mesh,
-            bridge,
-            rayleigh,
-            vehicles,
-            contacts,
+            model,
             operator,
             other_operator: None,
             work,
@@ -260,32 +276,32 @@ impl Simulation {
 
     /// The configuration.
     pub fn config(&self) -> &SimulationConfig {
-        &self.config
+        &self.model.config
     }
 
     /// The mesh.
     pub fn mesh(&self) -> &Mesh {
-        &self.mesh
+        &self.model.mesh
     }
 
     /// The bridge's stiffness and mass matrices.
     pub fn bridge_matrices(&self) -> &BridgeMatrices {
-        &self.bridge
+        &self.model.bridge
     }
 
     /// The Rayleigh coefficients in use.
     pub fn rayleigh(&self) -> Rayleigh {
-        self.rayleigh
+        self.model.rayleigh
     }
 
     /// The vehicles.
     pub fn vehicles(&self) -> &[VehicleBlock] {
-        &self.vehicles
+        &self.model.vehicles
     }
 
     /// The contact springs, per vehicle, per wheel, vertical then longitudinal.
     pub fn contacts(&self) -> &[ContactSpec] {
-        &self.contacts
+        &self.model.contacts
     }
 
     /// Simulation time (s).
@@ -358,12 +374,12 @@ impl Simulation {
 
     /// Deck length (m).
     pub fn deck_length(&self) -> f64 {
-        self.mesh.deck_length()
+        self.model.mesh.deck_length()
     }
 
     /// Number of piers.
     pub fn pier_count(&self) -> usize {
-        self.mesh.piers.len()
+        self.model.mesh.piers.len()
     }
 
     /// Advances by `h` with one input per vehicle, in substeps of at most dt, landing exactly
@@ -376,10 +392,10 @@ impl Simulation {
                 value: h,
             });
         }
-        if inputs.len() != self.vehicles.len() {
+        if inputs.len() != self.model.vehicles.len() {
             return Err(PhysicsError::StateMismatch {
                 what: "acceleration inputs",
-                expected: self.vehicles.len(),
+                expected: self.model.vehicles.len(),
                 found: inputs.len(),
             });
         }
@@ -391,7 +407,7 @@ impl Simulation {
             }
         }
         let t_end = self.state.time + h;
-        let dt = self.config.dt;
+        let dt = self.model.config.dt;
         if h < 1e-9 * dt {
             self.state.time = t_end;
             return Ok(());
@@ -400,16 +416,7 @@ impl Simulation {
         let sub = h / n as f64;
         let use_main = (sub - dt).abs() <= SAME_STEP * dt;
         if !use_main && self.other_operator.as_ref().is_none_or(|o| o.dt() != sub) {
-            let op = StepOperator::new(
-                &self.config,
-                &self.mesh,
-                &self.bridge,
-                self.rayleigh,
-                &self.vehicles,
-                &self.contacts,
-                sub,
-                &mut self.counters,
-            )?;
+            let op = StepOperator::new(&self.model, sub, &mut self.counters, Some(&self.operator))?;
             self.other_operator = Some(op);
         }
         for i in 0..n {
@@ -427,14 +434,14 @@ impl Simulation {
         tau: f64,
         inputs: &[AccelerationInput],
     ) -> Result<(), PhysicsError> {
-        for (c, spec) in self.contacts.iter().enumerate() {
+        for (c, spec) in self.model.contacts.iter().enumerate() {
             self.work.positions[c] = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
         }
         for ((v, block), input) in self
             .state
             .vehicles
             .iter_mut()
-            .zip(&self.vehicles)
+            .zip(&self.model.vehicles)
             .zip(inputs)
         {
             let a0 = input.a0 + input.slope * tau;
@@ -464,10 +471,7 @@ impl Simulation {
         let time = self.state.time + tau + sub;
         operator
             .solve_step(
-                &self.bridge,
-                self.rayleigh,
-                &self.vehicles,
-                &self.contacts,
+                &self.model,
                 &mut self.state,
                 &mut self.work,
                 &mut self.counters,

@@ -8,11 +8,11 @@ use std::ops::Range;
 use super::contact::ContactSpec;
 use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
 use super::low_rank::{correct_bridge, support_room, ColumnCache};
-use super::{Counters, VehicleBlock, Workspace};
+use super::{Counters, Model, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
-use crate::config::{SimulationConfig, SolvePath};
+use crate::bridge_solve::BridgeFactor;
+use crate::config::SolvePath;
 use crate::damping::Rayleigh;
-use crate::mesh::Mesh;
 use crate::newmark::NewmarkCoefficients;
 use crate::sparse::Cholesky;
 use crate::state::{Dofs, State};
@@ -41,7 +41,7 @@ pub struct StepOperator {
 /// The factor-once path's constant data.
 #[derive(Debug)]
 struct LowRankData {
-    factor: Cholesky,
+    factor: BridgeFactor,
     cache: ColumnCache,
     vehicle_inverse: Vec<DMatrix<f64>>,
     coupling: ContactCoupling,
@@ -59,18 +59,23 @@ enum PathData {
 impl StepOperator {
     /// Factorizes (low-rank path) or prepares (monolithic path) the system for step `dt`. The
     /// mesh gives the position of each bridge DOF, which bounds the reach of the columns of
-    /// `A_b⁻¹` and orders the contacts along the deck.
-    #[allow(clippy::too_many_arguments)]
+    /// `A_b⁻¹` and orders the contacts along the deck. With a `template` (the operator of
+    /// another step length) the bridge factor reuses its ordering and symbolic factorization.
     pub fn new(
-        config: &SimulationConfig,
-        mesh: &Mesh,
-        bridge: &BridgeMatrices,
-        rayleigh: Rayleigh,
-        vehicles: &[VehicleBlock],
-        contacts: &[ContactSpec],
+        model: &Model,
         dt: f64,
         counters: &mut Counters,
+        template: Option<&StepOperator>,
     ) -> Result<StepOperator, crate::PhysicsError> {
+        let Model {
+            config,
+            mesh,
+            bridge,
+            rayleigh,
+            vehicles,
+            contacts,
+        } = model;
+        let rayleigh = *rayleigh;
         let coefficients = config.newmark.coefficients(dt);
         let k_scale = 1.0 + coefficients.damping * rayleigh.stiffness;
         let m_scale = coefficients.mass + coefficients.damping * rayleigh.mass;
@@ -87,7 +92,17 @@ impl StepOperator {
         let path = match config.solve_path {
             SolvePath::LowRank => {
                 let n_b = bridge.stiffness.n();
-                let mut factor = Cholesky::new(n_b, &bridge_lower, "bridge effective")?;
+                let template = template.and_then(|t| match &t.path {
+                    PathData::LowRank(data) => Some(&data.factor),
+                    PathData::Monolithic { .. } => None,
+                });
+                let mut factor = BridgeFactor::new(
+                    config.bridge_solve,
+                    bridge,
+                    &bridge_lower,
+                    rayleigh.stiffness != 0.0,
+                    template,
+                )?;
                 counters.numeric_factorizations += 1;
                 let vehicle_inverse = vehicle_effective
                     .iter()
@@ -173,25 +188,53 @@ impl StepOperator {
 
     /// Advances the state by one step; the averaged motion and the contact shapes and targets
     /// in `work` are already those of the step's end.
-    #[allow(clippy::too_many_arguments)]
     pub fn solve_step(
         &mut self,
-        bridge: &BridgeMatrices,
-        rayleigh: Rayleigh,
-        vehicles: &[VehicleBlock],
-        contacts: &[ContactSpec],
+        model: &Model,
         state: &mut State,
         work: &mut Workspace,
         counters: &mut Counters,
     ) -> Result<(), SingularStep> {
+        let Model {
+            bridge,
+            rayleigh,
+            vehicles,
+            contacts,
+            ..
+        } = model;
+        let rayleigh = *rayleigh;
         let co = self.coefficients;
-        bridge_rhs(&co, bridge, rayleigh, &state.bridge, work);
+        // The dense bridge solve forms x₀'s free part A_b⁻¹(M·p_m + b·K·p_c) at once; the
+        // contact loads then enter through b (below) instead of the right-hand side.
+        let dense = match &self.path {
+            PathData::LowRank(data) => match &data.factor {
+                BridgeFactor::Dense(inverse, _) => Some(&**inverse),
+                BridgeFactor::Sparse(_) => None,
+            },
+            PathData::Monolithic { .. } => None,
+        };
+        match dense {
+            Some(inverse) => {
+                let n = state.bridge.len();
+                bridge_predictors(&co, rayleigh, &state.bridge, work);
+                inverse.free_response(
+                    &work.predictor_mass[..n],
+                    &work.predictor_damping[..n],
+                    rayleigh.stiffness,
+                    &mut work.rhs_bridge,
+                );
+            }
+            None => bridge_rhs(&co, bridge, rayleigh, &state.bridge, work),
+        }
+        let loads_in_b = dense.is_some();
         vehicle_rhs(&co, vehicles, &self.cars, state, work);
         for (c, spec) in contacts.iter().enumerate() {
             // The contact target t and static load P reach the road as −(k·t + P)·Nᵀ and the
             // wheel as +k·t (see `contact`).
             let t = work.targets[c];
-            work.shapes[c].scatter(-(spec.k * t + spec.static_force), &mut work.rhs_bridge);
+            if !loads_in_b {
+                work.shapes[c].scatter(-(spec.k * t + spec.static_force), &mut work.rhs_bridge);
+            }
             work.rhs_vehicle[spec.vehicle_dof] += spec.k * t;
         }
         match &mut self.path {
@@ -216,7 +259,9 @@ impl StepOperator {
                         counters.column_solves += cache.ensure(dof, factor);
                     }
                 }
-                factor.solve_in_place(&mut work.rhs_bridge);
+                if !loads_in_b {
+                    factor.solve_in_place(&mut work.rhs_bridge);
+                }
                 // z = A_v⁻¹ f_v per vehicle, and b = K Eᵀ z.
                 for ((v, inv), cars) in vehicles.iter().zip(vehicle_inverse.iter()).zip(&self.cars)
                 {
@@ -231,6 +276,12 @@ impl StepOperator {
                 }
                 for (c, spec) in contacts.iter().enumerate() {
                     cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
+                    if loads_in_b {
+                        // x₀ = x_free − A_b⁻¹ U g with the loads g = k·t + P: solving with
+                        // b − g gives the same y, and h + g in place of h, so the correction
+                        // x_free − A_b⁻¹ U (h + g) is x₀ − A_b⁻¹ U h.
+                        cw.b[c] -= spec.k * work.targets[c] + spec.static_force;
+                    }
                 }
                 if !correct_bridge(&work.shapes, coupling, cache, &mut work.rhs_bridge, cw) {
                     return Err(SingularStep);
@@ -284,10 +335,10 @@ impl StepOperator {
     }
 }
 
-/// `f_b = M·(p_m + a·p_c) + b·K·p_c` with the Newmark predictors p of the bridge.
-fn bridge_rhs(
+/// The Newmark predictors of the bridge: `p_m + a·p_c` into `work.predictor_mass` and
+/// `p_c` into `work.predictor_damping`.
+fn bridge_predictors(
     co: &NewmarkCoefficients,
-    bridge: &BridgeMatrices,
     rayleigh: Rayleigh,
     dofs: &Dofs,
     work: &mut Workspace,
@@ -302,6 +353,19 @@ fn bridge_rhs(
         pc[i] = co.damping_predictor(d, v, a);
         pm[i] = co.mass_predictor(d, v, a) + rayleigh.mass * pc[i];
     }
+}
+
+/// `f_b = M·(p_m + a·p_c) + b·K·p_c` with the Newmark predictors p of the bridge.
+fn bridge_rhs(
+    co: &NewmarkCoefficients,
+    bridge: &BridgeMatrices,
+    rayleigh: Rayleigh,
+    dofs: &Dofs,
+    work: &mut Workspace,
+) {
+    let n = dofs.len();
+    bridge_predictors(co, rayleigh, dofs, work);
+    let (pm, pc) = (&work.predictor_mass[..n], &work.predictor_damping[..n]);
     work.rhs_bridge.iter_mut().for_each(|x| *x = 0.0);
     bridge.mass.mul_add(1.0, pm, &mut work.rhs_bridge);
     if rayleigh.stiffness != 0.0 {

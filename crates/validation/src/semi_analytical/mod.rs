@@ -159,6 +159,7 @@ impl SemiAnalyticalConfig {
             contact_continuous: self.contact_continuous,
             roughness: self.roughness.clone(),
             solve_path: Default::default(),
+            bridge_solve: Default::default(),
         }
         .validate()?;
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
