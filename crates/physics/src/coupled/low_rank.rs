@@ -353,24 +353,15 @@ pub fn correct_bridge(
             if s == 0.0 {
                 continue;
             }
+            // Over the column's support only: its window on the deck (one contiguous pass,
+            // subtracting s·0 at the entries dropped inside it) and its kept entries after.
             let column = cache.column(dof);
-            if 2 * column.kept > x_b.len() {
-                // Short bridges: the column is nearly full, a contiguous pass is faster (and
-                // subtracts s·0 outside the support, as the full column did).
-                for (i, x) in x_b.iter_mut().enumerate() {
-                    *x -= s * column.get(i);
-                }
-            } else {
-                // The entries kept, only: those of the window that are not 0, and the tail.
-                let window = &mut x_b[column.start..column.start + column.window.len()];
-                for (x, &c) in window.iter_mut().zip(column.window) {
-                    if c != 0.0 {
-                        *x -= s * c;
-                    }
-                }
-                for (&k, &c) in column.tail_index.iter().zip(column.tail_value) {
-                    x_b[k as usize] -= s * c;
-                }
+            let window = &mut x_b[column.start..column.start + column.window.len()];
+            for (x, &c) in window.iter_mut().zip(column.window) {
+                *x -= s * c;
+            }
+            for (&k, &c) in column.tail_index.iter().zip(column.tail_value) {
+                x_b[k as usize] -= s * c;
             }
         }
     }
