@@ -35,6 +35,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 cargo clippy --manifest-path fuzz/Cargo.toml --all-targets -- -D warnings
 phase "cargo test --profile ci --workspace"
 cargo test --profile ci --workspace  # the release code without LTO (Cargo.toml, profile.ci)
+phase "benchmarks, quick mode (they print; nothing is asserted on time)"
+cargo build --profile ci --lib  # the cdylib that benches/fmu_step.rs opens
+cargo bench --profile ci --bench step_time --bench fmu_step -- --quick
 phase "build the FMU for linux64, win64, aarch64-linux"
 python3 scripts/build_fmu.py --platforms all  # none may be missing
 phase "leak check of the shared library under valgrind"
