@@ -31,11 +31,12 @@ pub enum BridgeSolve {
 }
 
 /// The largest bridge (free DOFs) that [`BridgeSolve::Auto`] solves densely. The dense
-/// product costs n² multiply-adds a step against the sparse path's ~2·nnz(L) + nnz(M), with
-/// nnz(L) and nnz(M) about 5n and 9n on the frame meshes here: the dense path wins by its
-/// SIMD lanes and independent sums while n² stays within a few times that (docs/performance.md,
-/// "The small-bridge kernel", has the measured crossover).
-pub const DENSE_UP_TO: usize = 160;
+/// product reads n² values a step (69 kB at example 2's 93 DOFs, from L2), against the sparse
+/// path's ~2·nnz(L) + nnz(M) in chains of dependent multiply-adds; measured on example 2's
+/// bridge under mesh refinement (`cargo bench --bench step_time -- --filter dense`), the dense
+/// step is 8–18 % faster at 93 DOFs and no faster from 111 on (docs/performance.md, "The bridge
+/// solve").
+pub const DENSE_UP_TO: usize = 100;
 
 /// A solver for the bridge's effective matrix (see the module's documentation).
 #[derive(Debug)]
