@@ -17,8 +17,18 @@ for arg in "$@"; do
 done
 [ ${#CASES[@]} -eq 0 ] && CASES=(ex2_case3)
 
-bash scripts/setup_venv.sh
+# The .venv (downloads and unpacking) is set up while the library compiles (CPU): the first
+# result comes after the longer of the two, not after both.
+mkdir -p target
+bash scripts/setup_venv.sh >target/setup_venv.log 2>&1 &
+VENV_PID=$!
 python3 scripts/build_fmu.py --platforms linux64
+if ! wait "$VENV_PID"; then
+    cat target/setup_venv.log >&2
+    echo "main.sh: setting up .venv failed (log above, target/setup_venv.log)" >&2
+    exit 1
+fi
+cat target/setup_venv.log
 .venv/bin/vbi cases --out out "${CASES[@]}"
 
 if [ "$ALL_PLATFORMS" = 1 ]; then
