@@ -193,12 +193,13 @@ fn main() {
             .as_ref()
             .map_or_else(String::new, |p| p.display().to_string())
     });
-    let modified = |p: &std::path::Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-    if let (Some(lib), Some(bench)) = (modified(path.as_ref()), modified(&exe)) {
-        if lib < bench {
-            println!("warning: {path} is older than this bench: rebuild it (cargo build --lib with the bench's profile)");
-        }
-    }
+    // How old the library is, for the reader to check it is the build meant (cargo bench
+    // itself builds only the rlib: `cargo build --lib` with the same profile makes the .so).
+    let age = std::fs::metadata(&path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .map_or_else(|| "?".into(), |d| format!("{:.0} s", d.as_secs_f64()));
     let library = Library::open(&path);
     let (mut fmu, mut core, mut build) = (f64::MAX, f64::MAX, f64::MAX);
     for _ in 0..runs {
@@ -211,7 +212,7 @@ fn main() {
         "# fmu_step: example 2 (a0 = 0), one fmi2DoStep(0, {stop}) of {} steps of 1 ms, best of {runs} alternated runs",
         (stop / 1e-3).round()
     );
-    println!("library: {path}");
+    println!("library: {path} (written {age} ago)");
     println!("| through the C ABI | physics core | FMU layer | instantiate + initialize |");
     println!("|------------------:|-------------:|----------:|-------------------------:|");
     println!(
