@@ -5,8 +5,11 @@
 //! but the target's 1 ms step then took 65,536 Newmark substeps (24 s under the fuzzing
 //! build), which libFuzzer's 30 s rule reported as a hang and which ended the run. Not a
 //! defect of the FMU: the targets now step `fuzz_step(dt)` (at most 64 substeps). This test
-//! keeps both halves: the state is accepted with its tiny dt, and the bounded steps run and
-//! give finite outputs.
+//! keeps both halves: the state is accepted with its tiny dt, and the bounded step runs. The
+//! fuzzer also forged a bridge displacement of 1.8e260 m into it: since the step refuses a
+//! displacement above `MAX_DISPLACEMENT` (1e100, see
+//! regression_fuzz_deserialize_state_dense_overflow.rs), the first step ends with fmi2Error
+//! "the solution diverged" instead of giving outputs that were finite by luck.
 #![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
 mod fmi_support;
 
@@ -46,16 +49,12 @@ fn a_state_with_a_tiny_dt_is_restored_and_stepped_in_bounded_substeps() {
     });
     // SAFETY: state came from this instance.
     f.ok(unsafe { fmi2SetFMUstate(f.c, state) });
-    let mut t = snap.time;
-    for _ in 0..3 {
-        f.ok(f.step(t, h));
-        t += h;
-        let finite = f
-            .output_bits()
-            .iter()
-            .all(|b| f64::from_bits(*b).is_finite());
-        assert!(finite, "non-finite outputs after a step");
-    }
+    let largest = snap.physics.as_ref().map_or(0.0, |p| {
+        p.bridge.d.iter().fold(0.0_f64, |m, d| m.max(d.abs()))
+    });
+    assert!(largest > 1e260, "{largest:e}");
+    assert_eq!(f.step(snap.time, h), fmi2Status::fmi2Error);
+    assert!(f.last_error().contains("diverged"), "{}", f.last_error());
     // SAFETY: a state of this instance, freed once.
     f.ok(unsafe { fmi2FreeFMUstate(f.c, &mut state) });
 }

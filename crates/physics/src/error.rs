@@ -219,7 +219,7 @@ impl fmt::Display for PhysicsError {
             Self::NonFinite { time } => {
                 write!(
                     f,
-                    "the solution diverged (non-finite value) at t = {time} s"
+                    "the solution diverged (a non-finite value, or a displacement above 1e100) at t = {time} s"
                 )
             }
             Self::BadInput { name, value } => write!(f, "input {name} = {value} is not finite"),

@@ -455,17 +455,31 @@ fn car_of(cars: &[Range<usize>], dof: usize) -> Range<usize> {
         .unwrap_or(0..0)
 }
 
+/// The largest displacement of a DOF (m or rad) that a step accepts. No physical state comes
+/// near it: only a diverging integration or a forged state does, and then the outputs that
+/// multiply the state by element matrices (pier forces, moments) can overflow a double while
+/// the accelerations stay finite (a fuzzed state of example 2 with a bridge rate of 6.7e305:
+/// tests/regression_fuzz_deserialize_state_dense_overflow.rs).
+pub const MAX_DISPLACEMENT: f64 = 1e100;
+
 /// Updates displacements, velocities and accelerations; returns the sum of the new
-/// accelerations, which is finite exactly when they all are (NaN and ±Inf propagate).
+/// accelerations, which is finite exactly when they all are (NaN and ±Inf propagate), or NaN
+/// when a displacement exceeds [`MAX_DISPLACEMENT`].
 fn newmark_update(co: &NewmarkCoefficients, dofs: &mut Dofs, d_new: &[f64]) -> f64 {
     let Dofs { d, v, a } = dofs;
     let mut sum = 0.0;
+    let mut largest = 0.0_f64;
     for (((d, v), a), &d1) in d.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(d_new) {
         let (v1, a1) = co.update(*d, *v, *a, d1);
         (*d, *v, *a) = (d1, v1, a1);
         sum += a1;
+        largest = largest.max(d1.abs());
     }
-    sum
+    if largest > MAX_DISPLACEMENT {
+        f64::NAN
+    } else {
+        sum
+    }
 }
 
 /// Assembles the whole coupled effective matrix (bridge, contacts, vehicles), factorizes it
