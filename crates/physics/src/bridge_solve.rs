@@ -22,9 +22,11 @@ use crate::sparse::{Cholesky, Csc};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BridgeSolve {
     /// Dense up to [`DENSE_UP_TO`] bridge DOFs, sparse above.
-    #[default]
     Auto,
-    /// Always the sparse Cholesky factor.
+    /// Always the sparse Cholesky factor: the default, whose results are those of the golden
+    /// baseline (the dense path moves an acceleration at dt = 1e-4 by 5e-7 of its peak, its
+    /// rounding amplified by 4/dt², above the baseline's rule of 1e-9).
+    #[default]
     Sparse,
     /// Always the dense inverse (n² values per matrix: for small bridges only).
     Dense,

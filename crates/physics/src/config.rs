@@ -121,8 +121,8 @@ pub struct SimulationConfig {
     pub roughness: RoadProfile,
     /// Linear solver path.
     pub solve_path: SolvePath,
-    /// How the low-rank path solves with the bridge's effective matrix (dense for small
-    /// bridges by default).
+    /// How the low-rank path solves with the bridge's effective matrix (sparse by default;
+    /// `Auto` makes small bridges dense).
     pub bridge_solve: BridgeSolve,
 }
 
@@ -144,7 +144,7 @@ impl SimulationConfig {
             contact_continuous: true,
             roughness: RoadProfile::Flat,
             solve_path: SolvePath::LowRank,
-            bridge_solve: BridgeSolve::Auto,
+            bridge_solve: BridgeSolve::Sparse,
         }
     }
 
