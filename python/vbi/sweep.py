@@ -289,7 +289,10 @@ def run_dask(fmu_bytes, points, base, client, progress=True, task=None, extra=()
             client.upload_file(archive)
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
-    fmu_future = client.scatter(fmu_bytes, broadcast=True)
+    # hash=False: a key of its own. The default key is the bytes' hash, the same in every
+    # call, so a second sweep on this client could find that key being released by the
+    # first one's end ("lost dependencies", seen in benches/sweep_throughput.py).
+    fmu_future = client.scatter(fmu_bytes, broadcast=True, hash=False)
     futures = [client.submit(task or run_point, fmu_future, p, base, *extra, pure=False)
                for p in points]
     index = {f.key: i for i, f in enumerate(futures)}
@@ -300,6 +303,7 @@ def run_dask(fmu_bytes, points, base, client, progress=True, task=None, extra=()
             results[index[fut.key]] = fut.result()
     finally:
         client.run(close_models)  # each worker's extracted FMU
+        fmu_future.release()
     return results
 
 

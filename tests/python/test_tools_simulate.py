@@ -62,6 +62,28 @@ def test_position_segment_switches_exactly_at_the_position(model):
     assert np.all(res["a0"][res["time"] > t_sw + 1e-9] == 0.0)
 
 
+def test_a_loaded_scenario_runs_the_same_every_time(model, tmp_path):
+    """A schedule keeps where it is (the segment, the controller's sample); run() starts it
+    again at t = 0, so running one Scenario object twice (a sweep does) gives the same run.
+    Before the reset the second run stayed in the last segment and never braked."""
+    segments = scn_mod.Scenario(name="twice", parameters={"vehicle.v0": 30.0},
+                                schedule=scn_mod.SegmentSchedule(
+                                    [scn_mod.Segment(0.0, until_time=0.5),
+                                     scn_mod.Segment(-4.0, until_speed=20.0),
+                                     scn_mod.Segment(0.0)]),
+                                interval=1e-2, stop_time=4.0, rear_off_deck=False)
+    (tmp_path / "v.csv").write_text("time,v\n0,30\n1,30\n2,25\n")
+    (tmp_path / "v.toml").write_text(
+        '[parameters]\n"vehicle.v0" = 30.0\n[drive_cycle]\nfile = "v.csv"\nkind = "speed"\n'
+        '[output]\ninterval = 0.01\n[stop]\ntime = 2.0\n')
+    for scn in (segments, scn_mod.load(tmp_path / "v.toml")):
+        first = scn_mod.run(scn, model, progress=False)
+        second = scn_mod.run(scn, model, progress=False)
+        assert first.events == second.events
+        np.testing.assert_array_equal(first.data, second.data)
+    assert len(scn_mod.run(segments, model, progress=False).events) == 2
+
+
 def test_drive_cycles(model, tmp_path):
     """a0(t) table: v(t) = v0 + integral of the polyline (ramped exactly); speed table: the P
     controller follows it within 0.1 m/s after the transients."""

@@ -138,7 +138,12 @@ def test_dask_equals_serial(fmu_bytes):
     with LocalCluster(n_workers=1, threads_per_worker=2, processes=True, host="127.0.0.1",
                       dashboard_address=None) as cluster, Client(cluster) as client:
         dist = sweep.run_dask(fmu_bytes, points, {}, client, progress=False)
+        # sweeps one after another on one client (a notebook's way): each scatters the FMU
+        # under a key of its own, so none waits on the one the sweep before releases
+        again = [sweep.run_dask(fmu_bytes, points[:2], {}, client, progress=False)
+                 for _ in range(3)]
     assert serial == dist
+    assert all(run == serial[:2] for run in again)
     # the road seeds differ (a rough road): different peaks
     assert serial[0]["w1"] != serial[1]["w1"]
 

@@ -100,6 +100,7 @@ def _run(scn: Scenario, model: Model, progress: bool) -> Result:
     at_rest = False
     rows = []
     sched = scn.schedule
+    sched.reset()
     with Slave(model, scn.name) as sl:
         sl.initialize(params)
         for w in found:  # once the FMU has accepted the values (its refusal comes first)

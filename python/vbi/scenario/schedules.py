@@ -6,7 +6,9 @@ Every schedule has
                                        within h_max, else inf;
     on_event(t) -> str | None          called at that switch; a message for the event list;
     at_rest_for_good(t) -> bool        whether a vehicle at rest at t stays at rest (for the
-                                       `stopped` stop rule).
+                                       `stopped` stop rule);
+    reset()                            back to t = 0, called at the start of every run, so
+                                       one loaded scenario can be run again and again.
 
 The averaged motion is prescribed (constant a0, or a0 ramped, over a step), so the time at which
 v or x reaches a segment's limit is solved in closed form (vbi.kinematics) and the runner cuts
@@ -83,6 +85,9 @@ class SegmentSchedule:
         self.segments = segments
         self.i = 0
 
+    def reset(self):
+        self.i = 0
+
     @property
     def current(self) -> Segment:
         return self.segments[self.i]
@@ -135,6 +140,9 @@ class A0Cycle:
         if self.t.size < 1 or np.any(np.diff(self.t) < 0):
             raise UserError("drive cycle: time must be non-decreasing")
 
+    def reset(self):
+        pass  # a0 is a function of t alone
+
     def _interval(self, t):
         return int(np.searchsorted(self.t, t + EPS_T, side="right")) - 1
 
@@ -169,6 +177,9 @@ class SpeedCycle:
     def __init__(self, t, v, kp=1.0, a_min=-6.0, a_max=3.0, controller_dt=0.01):
         self.t, self.v = np.asarray(t, float), np.asarray(v, float)
         self.kp, self.a_min, self.a_max, self.dt = kp, a_min, a_max, controller_dt
+        self.reset()
+
+    def reset(self):
         self._next = 0.0
         self._a = 0.0
         self._k = 0

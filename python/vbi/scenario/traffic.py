@@ -205,6 +205,7 @@ def run(scn: TrafficScenario, model: Model, progress: bool = False) -> Result:
     n = len(scn.vehicles)
     found = []
     for k, v in enumerate(scn.vehicles, 1):
+        v.schedule.reset()
         found += v.schedule.check(v.x0, v.v0, f"{scn.source}: [[vehicle]] {k}")
     full = {name: values.get(name, model.start(name)) for name in model.parameters}
     deck = full["bridge.nSpans"] * full["bridge.spanLength"]
