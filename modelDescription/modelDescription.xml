@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VehicleBridge" guid="{44fae90e-a829-3472-074c-ea6e17eb4c3b}" description="Vehicle-bridge interaction with braking and acceleration (Ju &amp; Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements" generationTool="vehicle_bridge 0.1.0 gen_model_description" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VehicleBridge" guid="{8bfc6acf-cdeb-bbec-3933-7abc51725c25}" description="Vehicle-bridge interaction with braking and acceleration (Ju &amp; Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements" generationTool="vehicle_bridge 0.1.0 gen_model_description" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="VehicleBridge" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -52,6 +52,9 @@
     </Unit>
     <Unit name="cycle/m">
       <BaseUnit m="-1"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -332,6 +335,15 @@
     </ScalarVariable>
     <ScalarVariable name="pier[4].M" valueReference="88" description="Base moment of pier 4 at x = 3 spanLength; 0 when nSpans &lt; 3 (no such pier)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.bridge" valueReference="89" description="Bridge model: &quot;fe&quot; (every finite-element DOF) or &quot;modal&quot; (its lowest natural modes, solver.modes or solver.fMax)" causality="parameter" variability="fixed" initial="exact">
+      <String start="fe"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.modes" valueReference="90" description="Modal bridge: the number of lowest modes kept (1 ..= 2000; 0 = choose by solver.fMax)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.fMax" valueReference="91" description="Modal bridge: keep every mode up to this natural frequency (0 = choose by solver.modes)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0" unit="Hz"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

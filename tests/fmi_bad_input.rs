@@ -420,7 +420,7 @@ fn non_finite_values_for_every_real_input_and_parameter() {
             n += 1;
         }
     }
-    assert_eq!(n, 3 * 44, "inputs and Real parameters of the table");
+    assert_eq!(n, 3 * 45, "inputs and Real parameters of the table");
     // The input also after initialization, and its derivative.
     let f = Fmu::ready("nan_a0");
     fails(

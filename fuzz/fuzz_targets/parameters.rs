@@ -20,7 +20,8 @@
 //! 1 ms and at most `FUZZ_SUBSTEPS` Newmark substeps, so a tiny dt is stepped too, in bounded
 //! time), and a random road of more than `MAX_ROAD_SAMPLES`
 //! samples is not generated (1000 harmonics per sample: 5e4 samples take about 0.5 s here under
-//! AddressSanitizer), so that the fuzzer spends its time on variety.
+//! AddressSanitizer), nor a modal bridge of more than `MAX_MODES` modes (or up to more than
+//! `MAX_F_MAX`), so that the fuzzer spends its time on variety.
 #![no_main]
 
 #[path = "../../tests/fmi_support/mod.rs"]
@@ -48,7 +49,14 @@ const STRINGS: &[&str] = &[
     "file:///proc/self/maps",
     "../../../../etc/passwd",
     "%ZZ",
+    "modal",
+    "fe",
 ];
+
+/// A modal bridge of more modes, or chosen up to a higher frequency (Hz), is not initialized:
+/// its eigensolve takes seconds on the largest fuzzed bridges (benches/modal.rs times it).
+const MAX_MODES: i64 = 64;
+const MAX_F_MAX: f64 = 30.0;
 
 fn settable() -> Vec<&'static Variable> {
     VARIABLES
@@ -111,6 +119,17 @@ fn integer(f: &Fmu, name: &str) -> i64 {
     i64::from(i)
 }
 
+/// Whether the parameters ask for a modal bridge beyond [`MAX_MODES`] or [`MAX_F_MAX`].
+fn big_modal_bridge(f: &Fmu) -> bool {
+    let mut text: fmi2String = std::ptr::null();
+    // SAFETY: one-element arrays; the FMU keeps the string alive until the next call.
+    f.ok(unsafe { fmi2GetString(f.c, &vr("solver.bridge"), 1, &mut text) });
+    // SAFETY: a NUL-terminated string of the FMU.
+    let modal = unsafe { std::ffi::CStr::from_ptr(text) }.to_bytes() == b"modal";
+    let f_max = f.real("solver.fMax");
+    modal && (integer(f, "solver.modes") > MAX_MODES || f_max.is_nan() || f_max > MAX_F_MAX)
+}
+
 /// The samples of the random road this instance's parameters ask for (the two-axle vehicle's
 /// length is D1 + D2).
 fn instance_road_samples(f: &Fmu) -> f64 {
@@ -137,7 +156,10 @@ fuzz_target!(|data: &[u8]| {
     let spans = integer(&f, "bridge.nSpans");
     let elements = spans * integer(&f, "bridge.elementsPerSpan")
         + (spans + 1) * integer(&f, "bridge.elementsPerPier");
-    if elements > MAX_ELEMENTS || instance_road_samples(&f) > MAX_ROAD_SAMPLES {
+    if elements > MAX_ELEMENTS
+        || instance_road_samples(&f) > MAX_ROAD_SAMPLES
+        || big_modal_bridge(&f)
+    {
         return;
     }
     // SAFETY: live instance.

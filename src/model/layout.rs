@@ -69,6 +69,12 @@ pub enum Global {
     RoadNMin,
     /// `road.nMax`
     RoadNMax,
+    /// `solver.bridge`
+    SolverBridge,
+    /// `solver.modes`
+    SolverModes,
+    /// `solver.fMax`
+    SolverFMax,
 }
 
 /// A quantity of a vehicle's averaged motion.
@@ -285,6 +291,8 @@ pub enum Field {
     Flag(fn(&mut SimulationConfig) -> &mut bool),
     /// A road parameter: read when the road profile is made (`params::road`).
     Road,
+    /// A bridge-model parameter: read with the others of its group (`params::bridge_model`).
+    BridgeModel,
 }
 
 impl std::fmt::Debug for Field {
@@ -294,6 +302,7 @@ impl std::fmt::Debug for Field {
             Field::Real(_) => "Real",
             Field::Flag(_) => "Flag",
             Field::Road => "Road",
+            Field::BridgeModel => "BridgeModel",
         })
     }
 }
@@ -322,6 +331,13 @@ impl GlobalRow {
     const fn sets_flag(self) -> GlobalRow {
         GlobalRow {
             field: Field::Flag(|c| &mut c.contact_continuous),
+            ..self
+        }
+    }
+
+    const fn reads_with_bridge_model(self) -> GlobalRow {
+        GlobalRow {
+            field: Field::BridgeModel,
             ..self
         }
     }
@@ -546,9 +562,46 @@ pub static ROAD_ROWS: &[GlobalRow] = &[
     greal(Global::RoadNMax, "road.nMax", 10.0, "cycle/m", "Highest spatial frequency of the random road profile").names(Param::Road(RoadField::NMax)),
 ];
 
+/// The bridge model's parameters: the last rows of every table, after the outputs, so that
+/// the value references of all the rows before them are those of the FMUs that had no modal
+/// option (a master or a script that addresses variables by value reference keeps working).
+pub static BRIDGE_MODEL_ROWS: &[GlobalRow] = &[
+    global(
+        Global::SolverBridge,
+        "solver.bridge",
+        VarType::String,
+        Start::String("fe"),
+        None,
+        "Bridge model: \"fe\" (every finite-element DOF) or \"modal\" (its lowest natural modes, solver.modes or solver.fMax)",
+    )
+    .names(Param::BridgeModel)
+    .reads_with_bridge_model(),
+    gint(
+        Global::SolverModes,
+        "solver.modes",
+        0,
+        "Modal bridge: the number of lowest modes kept (1 ..= 2000; 0 = choose by solver.fMax)",
+    )
+    .names(Param::ModeCount)
+    .reads_with_bridge_model(),
+    greal(
+        Global::SolverFMax,
+        "solver.fMax",
+        0.0,
+        "Hz",
+        "Modal bridge: keep every mode up to this natural frequency (0 = choose by solver.modes)",
+    )
+    .names(Param::MaxFrequency)
+    .reads_with_bridge_model(),
+];
+
 /// Every global parameter row, in table order.
 pub fn global_rows() -> impl Iterator<Item = &'static GlobalRow> {
-    BRIDGE_ROWS.iter().chain(MODEL_ROWS).chain(ROAD_ROWS)
+    BRIDGE_ROWS
+        .iter()
+        .chain(MODEL_ROWS)
+        .chain(ROAD_ROWS)
+        .chain(BRIDGE_MODEL_ROWS)
 }
 
 /// The default bridge's deck length (3 spans of 40 m), for the sensors' default positions.
@@ -811,6 +864,7 @@ impl Layout {
         }
         sensor_outputs(&mut rows, build.sensors);
         pier_outputs(&mut rows, build.piers, build.slots.is_some());
+        globals(&mut rows, BRIDGE_MODEL_ROWS);
         for (i, r) in rows.iter().enumerate() {
             if rows[..i].iter().any(|q| q.name == r.name) {
                 return Err(BuildError::DuplicateName(r.name.clone()));
@@ -1311,7 +1365,8 @@ mod tests {
             + 2
             + 2 * (6 + 2 * 4)
             + 5 * 4
-            + 3 * 3;
+            + 3 * 3
+            + BRIDGE_MODEL_ROWS.len();
         assert_eq!(layout.rows.len(), expected);
         let row = |name: &str| layout.by_name(name).unwrap_or_else(|| panic!("{name}")).1;
         assert_eq!(row("vehicle[1].kind").start, Start::String("two_axle"));

@@ -19,11 +19,13 @@ use super::values::Values;
 use super::variables::Start;
 use super::vehicle_file::{self, MAX_VEHICLE_FILE_BYTES};
 use std::path::Path;
+use vbi_physics::config::MAX_MODES;
 use vbi_physics::error::RoadField;
 use vbi_physics::vehicle::KindParams;
 use vbi_physics::Iso8608;
 use vbi_physics::{
-    Param, PhysicsError, RoadProfile, SimulationConfig, TwoAxleParams, VehicleConfig, VehicleKind,
+    BridgeModel, ModeSelection, Param, PhysicsError, RoadProfile, SimulationConfig, TwoAxleParams,
+    VehicleConfig, VehicleKind,
 };
 
 fn param_err(name: &str, value: impl ToString, allowed: &str) -> ModelError {
@@ -206,6 +208,45 @@ fn read_text(variable: &str, path: &Path, max_bytes: u64) -> Result<String, Mode
         .and_then(|f| f.take(max_bytes).read_to_string(&mut text))
         .map_err(|e| fail(e.to_string()))?;
     Ok(text)
+}
+
+/// The bridge model from `solver.bridge`, `solver.modes` and `solver.fMax`.
+fn bridge_model(layout: &Layout, values: &Values) -> Result<BridgeModel, ModelError> {
+    let (model_at, model_name) = global_row(layout, Global::SolverBridge);
+    let (modes_at, modes_name) = global_row(layout, Global::SolverModes);
+    let (f_at, f_name) = global_row(layout, Global::SolverFMax);
+    let (modes, f_max) = (values.integer_at(modes_at), values.real_at(f_at));
+    let model = values.string_at(model_at);
+    if model == "fe" {
+        return Ok(BridgeModel::FiniteElement);
+    }
+    if model != "modal" {
+        return Err(param_err(
+            model_name,
+            format!("\"{model}\""),
+            "\"fe\" or \"modal\"",
+        ));
+    }
+    if !(0..=MAX_MODES as i32).contains(&modes) {
+        return Err(param_err(modes_name, modes, ">= 0 and <= 2000"));
+    }
+    if !(f_max.is_finite() && f_max >= 0.0) {
+        return Err(param_err(f_name, f_max, ">= 0 Hz"));
+    }
+    match (modes, f_max > 0.0) {
+        (0, true) => Ok(BridgeModel::Modal(ModeSelection::UpTo(f_max))),
+        (n, false) if n > 0 => Ok(BridgeModel::Modal(ModeSelection::Count(n as usize))),
+        (0, false) => Err(param_err(
+            modes_name,
+            0,
+            ">= 1, or solver.fMax > 0, when solver.bridge is \"modal\"",
+        )),
+        _ => Err(param_err(
+            modes_name,
+            modes,
+            "0 when solver.fMax is set (one of the two chooses the modes)",
+        )),
+    }
 }
 
 fn road(
@@ -410,7 +451,7 @@ pub fn build_config_for(
                 }
                 Some(Field::Real(field)) => *field(&mut cfg) = values.real_at(i),
                 Some(Field::Flag(field)) => *field(&mut cfg) = values.boolean_at(i),
-                Some(Field::Road) | None => {}
+                Some(Field::Road | Field::BridgeModel) | None => {}
             },
             Binding::SlotX0(k) => starts[k].0 = values.real_at(i),
             Binding::SlotV0(k) => starts[k].1 = values.real_at(i),
@@ -464,6 +505,7 @@ pub fn build_config_for(
             ),
         ));
     }
+    cfg.bridge_model = bridge_model(layout, values)?;
     cfg.validate().map_err(|e| match file_key(&e) {
         // A vehicle from a file: its parameters have no variables; the file's key is named.
         Some((v, key, value, allowed)) if file_of[slot_of[v].unwrap_or(0)].is_some() => {

@@ -45,6 +45,7 @@ pub const UNITS: &[UnitDef] = &[
     u("m3", 0, 3, 0, 0),
     u("m4", 0, 4, 0, 0),
     u("cycle/m", 0, -1, 0, 0),
+    u("Hz", 0, 0, -1, 0),
 ];
 
 /// Looks a unit up by name.

@@ -259,6 +259,9 @@ value_references! {
     Pier3M;
     Pier4V;
     Pier4M;
+    SolverBridge;
+    SolverModes;
+    SolverFMax;
 }
 
 /// The default FMU's variable table (the rows of [`Layout::default_fmu`] with their value

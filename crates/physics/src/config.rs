@@ -101,6 +101,30 @@ pub enum SolvePath {
     Monolithic,
 }
 
+/// How the bridge enters the coupled system: its finite-element DOFs, or the lowest natural
+/// modes of the same finite-element model (the contract's `solver.bridge`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum BridgeModel {
+    /// Every finite-element DOF (`"fe"`).
+    #[default]
+    FiniteElement,
+    /// The lowest modes, mass-normalized (`"modal"`): the bridge's state is its modal
+    /// coordinates; deck and pier responses are read back through the mode shapes.
+    Modal(ModeSelection),
+}
+
+/// Which modes a modal bridge keeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModeSelection {
+    /// The `n` lowest (`solver.modes`; capped at the DOF count).
+    Count(usize),
+    /// Every mode up to this natural frequency, in Hz (`solver.fMax`).
+    UpTo(f64),
+}
+
+/// The most modes a modal bridge may keep: the mode shapes take 8 bytes per mode and DOF.
+pub const MAX_MODES: usize = 2000;
+
 /// Everything a simulation needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationConfig {
@@ -124,6 +148,8 @@ pub struct SimulationConfig {
     /// How the low-rank path solves with the bridge's effective matrix (sparse by default;
     /// `Auto` makes small bridges dense).
     pub bridge_solve: BridgeSolve,
+    /// The bridge in its finite-element DOFs (default) or in modal coordinates.
+    pub bridge_model: BridgeModel,
 }
 
 impl Default for SimulationConfig {
@@ -145,6 +171,7 @@ impl SimulationConfig {
             roughness: RoadProfile::Flat,
             solve_path: SolvePath::LowRank,
             bridge_solve: BridgeSolve::Sparse,
+            bridge_model: BridgeModel::FiniteElement,
         }
     }
 
@@ -200,6 +227,25 @@ impl SimulationConfig {
             return Err(out_of_range(Param::TimeStep, self.dt, ">= 1e-8 and <= 1 s"));
         }
         self.newmark.validate()?;
+        match self.bridge_model {
+            BridgeModel::FiniteElement => {}
+            BridgeModel::Modal(ModeSelection::Count(n)) => {
+                if !(1..=MAX_MODES).contains(&n) {
+                    return Err(out_of_range(Param::ModeCount, n as f64, ">= 1 and <= 2000"));
+                }
+            }
+            BridgeModel::Modal(ModeSelection::UpTo(f)) => {
+                positive_max(Param::MaxFrequency, f, 1e9)?
+            }
+        }
+        if self.bridge_model != BridgeModel::FiniteElement && self.solve_path != SolvePath::LowRank
+        {
+            return Err(out_of_range(
+                Param::BridgeModel,
+                1.0,
+                "the finite-element bridge with the monolithic solve path",
+            ));
+        }
         Ok(())
     }
 }

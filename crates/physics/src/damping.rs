@@ -18,6 +18,7 @@
 use nalgebra::{DMatrix, SymmetricEigen};
 
 use super::assembly::BridgeMatrices;
+use super::dense_eigen;
 use super::error::PhysicsError;
 use super::sparse::Cholesky;
 
@@ -52,6 +53,77 @@ pub fn natural_frequencies(
     bridge: &BridgeMatrices,
     count: usize,
 ) -> Result<Vec<f64>, PhysicsError> {
+    let (values, _) = subspace_iteration(bridge, count, false)?;
+    Ok(values.iter().map(|&l| l.max(0.0).sqrt()).collect())
+}
+
+/// Bridges up to this many DOFs, or with a wanted subspace over half of them, have their
+/// modes from a dense eigensolve in [`lowest_modes`].
+const DENSE_MODES_UP_TO: usize = 600;
+
+/// The most work (in units of `n³` for the dense solve, `n·p²` per iteration for the subspace
+/// iteration) that [`lowest_modes`] takes on: about 45 s and 1.1 GB on the machine of
+/// docs/performance.md (600 modes of a 300-span viaduct). Beyond it the request is refused
+/// rather than stalling an importer's initialization for minutes.
+pub const MODES_WORK_LIMIT: f64 = 3e10;
+
+/// The work of [`lowest_modes`] for `count` modes of a bridge of `n` DOFs, in the units of
+/// [`MODES_WORK_LIMIT`].
+pub fn modes_work(n: usize, count: usize) -> f64 {
+    let count = count.min(n);
+    if dense_modes(n, count) {
+        (n as f64).powi(3)
+    } else {
+        let p = (2 * count).max(count + 8).min(n) as f64;
+        n as f64 * p * p
+    }
+}
+
+fn dense_modes(n: usize, count: usize) -> bool {
+    n <= DENSE_MODES_UP_TO || 4 * count >= n
+}
+
+/// The `count` (at most the DOF count) lowest eigenpairs of `K φ = ω² M φ`: the eigenvalues
+/// ω² ascending, and the mode shapes as the columns of an `n × count` matrix, M-orthonormal
+/// (`Φᵀ M Φ = I`). A subspace of `count` plus a margin converges on them (see the module
+/// comment); with the margin reaching every DOF the subspace is the whole space and the pairs
+/// are exact after one Rayleigh–Ritz step.
+///
+/// Small bridges, and subspaces over half the DOFs, take a dense solve of the whole pencil
+/// instead: there the iteration's `K⁻¹ M X` squeezes the stiff axial modes by 1e-10 against
+/// the first bending ones and the projected mass loses its rank.
+pub fn lowest_modes(
+    bridge: &BridgeMatrices,
+    count: usize,
+) -> Result<(Vec<f64>, DMatrix<f64>), PhysicsError> {
+    let n = bridge.stiffness.n();
+    let count = count.min(n);
+    if dense_modes(n, count) {
+        let dense = |a: &super::sparse::Csc| DMatrix::from_fn(n, n, |i, j| a.get(i, j));
+        let (values, vectors) = dense_eigen::generalized_symmetric_eigen(
+            &dense(&bridge.stiffness),
+            &dense(&bridge.mass),
+        )
+        .ok_or(PhysicsError::NotPositiveDefinite {
+            matrix: "bridge mass",
+        })?;
+        return Ok((
+            values[..count].to_vec(),
+            vectors.columns(0, count).into_owned(),
+        ));
+    }
+    subspace_iteration(bridge, count, true)
+}
+
+/// Bathe's subspace iteration for the `count` lowest pairs. With `scale_columns` (the modal
+/// basis) the columns of `K⁻¹ M X` are normalized before the projection (the same span, a
+/// better conditioned projected mass when many modes are wanted) and the dense algebra runs
+/// on faer; the Rayleigh frequencies are found without either, as they always were.
+fn subspace_iteration(
+    bridge: &BridgeMatrices,
+    count: usize,
+    scale_columns: bool,
+) -> Result<(Vec<f64>, DMatrix<f64>), PhysicsError> {
     let n = bridge.stiffness.n();
     let count = count.min(n);
     let p = (2 * count).max(count + 8).min(n);
@@ -73,30 +145,46 @@ pub fn natural_frequencies(
     let mut settled = 0;
     for iteration in 1..=MAX_ITERATIONS {
         // Y = M X, Z = K⁻¹ Y.
-        let y = apply(&bridge.mass, &x);
+        let mut y = apply(&bridge.mass, &x);
         let mut z = DMatrix::<f64>::zeros(n, p);
         for j in 0..p {
             column.copy_from_slice(y.column(j).as_slice());
             k_factor.solve_in_place(&mut column);
+            if scale_columns {
+                let norm = column.iter().map(|c| c * c).sum::<f64>().sqrt();
+                if norm > 0.0 {
+                    column.iter_mut().for_each(|c| *c /= norm);
+                    y.column_mut(j).iter_mut().for_each(|c| *c /= norm);
+                }
+            }
             z.column_mut(j).copy_from_slice(&column);
         }
         // Projected pencil K_r = Zᵀ K Z = Zᵀ Y (Bathe: no product with K, whose axial terms
         // would cancel in it), M_r = Zᵀ M Z.
         let mz = apply(&bridge.mass, &z);
-        let k_r = symmetrize(z.transpose() * &y);
-        let m_r = symmetrize(z.transpose() * mz);
-        let (values, vectors) =
-            generalized_symmetric_eigen(&k_r, &m_r).ok_or(PhysicsError::NotPositiveDefinite {
-                matrix: "projected bridge mass",
-            })?;
-        x = z * vectors;
+        // The many modes of a modal basis take faer's blocked kernels (`dense_eigen`); the
+        // Rayleigh frequencies keep the arithmetic they always had.
+        let (values, vectors) = if scale_columns {
+            let k_r = symmetrize(dense_eigen::gram(&z, &y));
+            let m_r = symmetrize(dense_eigen::gram(&z, &mz));
+            let pairs = dense_eigen::generalized_symmetric_eigen(&k_r, &m_r);
+            pairs.map(|(values, vectors)| (values, dense_eigen::product(&z, &vectors)))
+        } else {
+            let k_r = symmetrize(z.transpose() * &y);
+            let m_r = symmetrize(z.transpose() * mz);
+            generalized_symmetric_eigen(&k_r, &m_r).map(|(values, vectors)| (values, z * vectors))
+        }
+        .ok_or(PhysicsError::NotPositiveDefinite {
+            matrix: "projected bridge mass",
+        })?;
+        x = vectors;
         let change =
             |tol: f64| (0..count).all(|i| (values[i] - previous[i]).abs() <= tol * values[i].abs());
         let converged = change(1e-12);
         settled = if change(FLOOR_CHANGE) { settled + 1 } else { 0 };
         previous.copy_from_slice(&values[..count]);
         if (converged && iteration > 1) || settled >= FLOOR_ITERATIONS {
-            return Ok(previous.iter().map(|&l| l.max(0.0).sqrt()).collect());
+            return Ok((previous, x.columns(0, count).into_owned()));
         }
     }
     Err(PhysicsError::EigenNotConverged {

@@ -91,6 +91,12 @@ pub enum Param {
     NewmarkGamma,
     /// A field of the ISO 8608 road profile.
     Road(RoadField),
+    /// The bridge model (finite-element or modal).
+    BridgeModel,
+    /// The number of modes of a modal bridge.
+    ModeCount,
+    /// The highest natural frequency a modal bridge keeps.
+    MaxFrequency,
     /// A parameter of a scheme outside this crate (e.g. the validation crate's iteration
     /// tolerance), by that scheme's own name.
     Named(&'static str),
@@ -126,6 +132,9 @@ impl fmt::Display for Param {
             Self::NewmarkBeta => write!(f, "Newmark beta"),
             Self::NewmarkGamma => write!(f, "Newmark gamma"),
             Self::Road(r) => write!(f, "road profile {r:?}"),
+            Self::BridgeModel => write!(f, "bridge model"),
+            Self::ModeCount => write!(f, "number of bridge modes"),
+            Self::MaxFrequency => write!(f, "highest bridge mode frequency"),
             Self::Named(name) => write!(f, "{name}"),
         }
     }

@@ -67,7 +67,7 @@ impl Simulation {
                     deck_length
                 };
                 let end_shape = shape_at(&self.model.mesh, end, spec.direction).unwrap_or_default();
-                let deck = end_shape.apply(&self.state.bridge.d);
+                let deck = self.model.road_under(&end_shape, &self.state.bridge.d);
                 // Road displacement under the wheel before and after, and the spring
                 // elongation before, all at the substep start.
                 let (road_before, road_after) = if on_deck { (0.0, deck) } else { (deck, 0.0) };
@@ -122,18 +122,11 @@ impl Simulation {
                 };
         }
         if crossed {
-            self.masses
-                .bridge
-                .solve_in_place(&mut self.work.crossing_force);
-            for (a, da) in self
-                .state
-                .bridge
-                .a
-                .iter_mut()
-                .zip(&self.work.crossing_force)
-            {
-                *a += da;
-            }
+            self.model.add_mass_solve(
+                &mut self.masses,
+                &mut self.work.crossing_force,
+                &mut self.state.bridge.a,
+            );
             self.work.crossing_force.iter_mut().for_each(|f| *f = 0.0);
         }
     }

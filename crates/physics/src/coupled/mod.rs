@@ -19,6 +19,7 @@ mod contact_system;
 mod crossing;
 mod dense;
 mod low_rank;
+mod modal_step;
 mod operator;
 mod response;
 
@@ -26,11 +27,12 @@ pub use contact::{shape_at, ContactShape, ContactSpec};
 pub use low_rank::ColumnCache;
 
 use super::assembly::BridgeMatrices;
-use super::config::SimulationConfig;
+use super::config::{BridgeModel, SimulationConfig};
 use super::damping::{natural_frequencies, Rayleigh};
 use super::error::PhysicsError;
 use super::kinematics::AveragedMotion;
 use super::mesh::Mesh;
+use super::modal::ModalBasis;
 use super::state::{ContactState, Dofs, State, VehicleState};
 use super::vehicle::{Direction, VehicleModel};
 use operator::StepOperator;
@@ -114,6 +116,54 @@ pub struct Model {
     pub vehicles: Vec<VehicleBlock>,
     /// Every wheel's contacts (vertical and longitudinal), vehicle after vehicle.
     pub contacts: Vec<ContactSpec>,
+    /// The kept modes of a modal bridge (`None`: the bridge's state is its finite-element
+    /// DOFs).
+    pub modal: Option<ModalBasis>,
+}
+
+impl Model {
+    /// The number of the bridge's coordinates in the state: its free finite-element DOFs, or
+    /// its modes.
+    pub fn bridge_coordinates(&self) -> usize {
+        self.modal
+            .as_ref()
+            .map_or(self.mesh.n_free, ModalBasis::modes)
+    }
+
+    /// Finite-element DOF `dof`'s value for the bridge coordinates `q` (displacements,
+    /// velocities or accelerations).
+    #[inline]
+    pub fn dof_value(&self, dof: usize, q: &[f64]) -> f64 {
+        match &self.modal {
+            Some(basis) => basis.value(dof, q),
+            None => q[dof],
+        }
+    }
+
+    /// The road displacement `N·u` under a contact's shape for the bridge coordinates `q`.
+    pub fn road_under(&self, shape: &ContactShape, q: &[f64]) -> f64 {
+        match &self.modal {
+            Some(basis) => shape
+                .entries()
+                .map(|(dof, w)| w * basis.value(dof, q))
+                .sum(),
+            None => shape.apply(q),
+        }
+    }
+
+    /// Adds `M⁻¹ f` for the finite-element load `f` to the bridge accelerations `a` (in the
+    /// bridge's coordinates; modal: `Φᵀ f`, the modal mass being I). `f` is left as scratch.
+    fn add_mass_solve(&self, masses: &mut crossing::MassInverses, f: &mut [f64], a: &mut [f64]) {
+        match &self.modal {
+            Some(basis) => basis.project_add(f, a),
+            None => {
+                masses.bridge.solve_in_place(f);
+                for (a, da) in a.iter_mut().zip(f.iter()) {
+                    *a += da;
+                }
+            }
+        }
+    }
 }
 
 /// A running simulation of the finite-element scheme.
@@ -134,6 +184,8 @@ pub struct Simulation {
     impulses: Vec<f64>,
     /// Per contact, the extremes of its force since they were last cleared.
     extremes: Vec<ForceExtremes>,
+    /// What the outputs of a modal bridge read of the current state.
+    readout: std::sync::Mutex<response::Readout>,
 }
 
 /// Relative tolerance under which a substep counts as equal to dt.
@@ -199,6 +251,10 @@ impl Simulation {
             offset += n;
         }
         let mut counters = Counters::default();
+        let modal = match config.bridge_model {
+            BridgeModel::FiniteElement => None,
+            BridgeModel::Modal(selection) => Some(ModalBasis::new(&bridge, selection)?),
+        };
         let model = Model {
             config,
             mesh,
@@ -206,6 +262,7 @@ impl Simulation {
             rayleigh,
             vehicles,
             contacts,
+            modal,
         };
         let operator = StepOperator::new(&model, model.config.dt, &mut counters, None)?;
         let Model {
@@ -216,13 +273,13 @@ impl Simulation {
             contacts,
             ..
         } = &model;
-        let n_b = mesh.n_free;
+        let n_b = model.bridge_coordinates();
         let m = contacts.len();
         let work = Workspace {
             shapes: vec![ContactShape::default(); m],
             targets: vec![0.0; m],
             positions: vec![0.0; m],
-            crossing_force: vec![0.0; n_b],
+            crossing_force: vec![0.0; mesh.n_free],
             rhs_bridge: vec![0.0; n_b],
             rhs_vehicle: vec![0.0; offset],
             predictor_mass: vec![0.0; n_b.max(offset)],
@@ -257,7 +314,7 @@ impl Simulation {
                 .collect(),
         };
         let mut masses = crossing::MassInverses::new(bridge, vehicles)?;
-        initial.bridge.a = initial_bridge_acceleration(mesh, contacts, &initial, &mut masses);
+        initial.bridge.a = initial_bridge_acceleration(&model, &initial, &mut masses);
         let impulses = vec![0.0; contacts.len()];
         let extremes = vec![ForceExtremes::CLEARED; contacts.len()];
         Ok(Simulation {
@@ -271,6 +328,7 @@ impl Simulation {
             state: initial.clone(),
             initial,
             counters,
+            readout: Default::default(),
         })
     }
 
@@ -287,6 +345,11 @@ impl Simulation {
     /// The bridge's stiffness and mass matrices.
     pub fn bridge_matrices(&self) -> &BridgeMatrices {
         &self.model.bridge
+    }
+
+    /// The kept modes of a modal bridge (`None` for the finite-element bridge).
+    pub fn modal(&self) -> Option<&ModalBasis> {
+        self.model.modal.as_ref()
     }
 
     /// The Rayleigh coefficients in use.
@@ -359,12 +422,22 @@ impl Simulation {
             });
         }
         self.state.clone_from(state);
+        self.state_changed();
         Ok(())
     }
 
     /// Back to the initial state at t = 0 (factorizations are kept).
     pub fn reset(&mut self) {
         self.state.clone_from(&self.initial);
+        self.state_changed();
+    }
+
+    /// Forgets what the outputs read of the previous state.
+    fn state_changed(&mut self) {
+        self.readout
+            .get_mut()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+            .clear();
     }
 
     /// Solver counters.
@@ -406,6 +479,7 @@ impl Simulation {
                 }
             }
         }
+        self.state_changed();
         let t_end = self.state.time + h;
         let dt = self.model.config.dt;
         if h < 1e-9 * dt {
@@ -548,20 +622,20 @@ impl ForceExtremes {
 /// that stand on the deck then, `M·a = −Σ P·Nᵀ` (the bridge is at rest, unloaded, and the
 /// vehicle in its static state, so nothing else acts).
 fn initial_bridge_acceleration(
-    mesh: &Mesh,
-    contacts: &[ContactSpec],
+    model: &Model,
     initial: &State,
     masses: &mut crossing::MassInverses,
 ) -> Vec<f64> {
-    let mut force = vec![0.0; mesh.n_free];
-    for spec in contacts {
+    let mut force = vec![0.0; model.mesh.n_free];
+    for spec in &model.contacts {
         let x = initial.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
-        if let Some(shape) = shape_at(mesh, x, spec.direction) {
+        if let Some(shape) = shape_at(&model.mesh, x, spec.direction) {
             shape.scatter(-spec.static_force, &mut force);
         }
     }
+    let mut a = vec![0.0; model.bridge_coordinates()];
     if force.iter().any(|f| *f != 0.0) {
-        masses.bridge.solve_in_place(&mut force);
+        model.add_mass_solve(masses, &mut force, &mut a);
     }
-    force
+    a
 }

@@ -8,6 +8,7 @@ use std::ops::Range;
 use super::contact::ContactSpec;
 use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
 use super::low_rank::{correct_bridge, support_room, ColumnCache};
+use super::modal_step::ModalStep;
 use super::{Counters, Model, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
 use crate::bridge_solve::BridgeFactor;
@@ -41,11 +42,38 @@ pub struct StepOperator {
 /// The factor-once path's constant data.
 #[derive(Debug)]
 struct LowRankData {
-    factor: BridgeFactor,
-    cache: ColumnCache,
+    bridge: BridgePart,
     vehicle_inverse: Vec<DMatrix<f64>>,
     coupling: ContactCoupling,
+}
+
+/// The bridge's side of the low-rank path.
+#[derive(Debug)]
+enum BridgePart {
+    /// The finite-element bridge.
+    Nodal(Box<NodalPart>),
+    /// The bridge in modal coordinates.
+    Modal(Box<ModalStep>),
+}
+
+/// The finite-element bridge's factor, the cached columns of its inverse and the contact
+/// system's scratch.
+#[derive(Debug)]
+struct NodalPart {
+    factor: BridgeFactor,
+    cache: ColumnCache,
     work: ContactWork,
+}
+
+/// How a step forms the bridge's free response.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Free {
+    /// The right-hand side with the contact loads, then a solve with the sparse factor.
+    Sparse,
+    /// One product with the dense inverses; the contact loads enter through b.
+    Dense,
+    /// Per mode, with the contact loads on the modal rows.
+    Modal,
 }
 
 #[derive(Debug)]
@@ -69,11 +97,11 @@ impl StepOperator {
     ) -> Result<StepOperator, crate::PhysicsError> {
         let Model {
             config,
-            mesh,
             bridge,
             rayleigh,
             vehicles,
             contacts,
+            ..
         } = model;
         let rayleigh = *rayleigh;
         let coefficients = config.newmark.coefficients(dt);
@@ -91,19 +119,6 @@ impl StepOperator {
         let n_v: usize = vehicles.iter().map(|v| v.model.n_dofs()).sum();
         let path = match config.solve_path {
             SolvePath::LowRank => {
-                let n_b = bridge.stiffness.n();
-                let template = template.and_then(|t| match &t.path {
-                    PathData::LowRank(data) => Some(&data.factor),
-                    PathData::Monolithic { .. } => None,
-                });
-                let mut factor = BridgeFactor::new(
-                    config.bridge_solve,
-                    bridge,
-                    &bridge_lower,
-                    rayleigh.stiffness != 0.0,
-                    template,
-                )?;
-                counters.numeric_factorizations += 1;
                 let vehicle_inverse = vehicle_effective
                     .iter()
                     .map(|a| {
@@ -116,46 +131,36 @@ impl StepOperator {
                     .collect::<Result<Vec<_>, _>>()?;
                 let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
                 let coupling = ContactCoupling::new(contacts, &vehicle_inverse, &offsets);
-                let wheels: usize = vehicles.iter().map(|v| v.model.wheels.len()).sum();
-                let mut dof_x = vec![0.0; n_b];
-                for (node, dofs) in mesh.nodes.iter().zip(&mesh.dofs) {
-                    for dof in dofs.iter().flatten() {
-                        dof_x[*dof] = node.x;
+                let bridge = match &model.modal {
+                    Some(basis) => BridgePart::Modal(Box::new(ModalStep::new(
+                        basis,
+                        &coefficients,
+                        rayleigh,
+                        contacts.len(),
+                    ))),
+                    None => {
+                        let template = template.and_then(|t| match &t.path {
+                            PathData::LowRank(data) => match &data.bridge {
+                                BridgePart::Nodal(nodal) => Some(&nodal.factor),
+                                BridgePart::Modal(_) => None,
+                            },
+                            PathData::Monolithic { .. } => None,
+                        });
+                        let factor = BridgeFactor::new(
+                            config.bridge_solve,
+                            bridge,
+                            &bridge_lower,
+                            rayleigh.stiffness != 0.0,
+                            template,
+                        )?;
+                        nodal_part(model, factor)
                     }
-                }
-                // One vehicle keeps its contacts' order: its results are those of the dense
-                // solve, to the bit.
-                let policy = if vehicles.len() > 1 {
-                    ContactOrder::OwnOrAlongDeck
-                } else {
-                    ContactOrder::Own
                 };
-                // Room per slot for the support of a column, from those of the nodes at every
-                // eighth of the deck; 24 columns per wheel hold those a paper vehicle's front
-                // axle solved until its rear axle needs them.
-                let deck = &mesh.deck_elements;
-                let sample = (0..=8)
-                    .filter(|_| !deck.is_empty())
-                    .map(|k| mesh.elements[deck[k * (deck.len() - 1) / 8]].nodes[0])
-                    .flat_map(|node| mesh.dofs[node].iter().flatten().copied());
-                // The deck's DOFs are numbered first (see `Mesh`): they end after those of its
-                // last node.
-                let deck_end = deck
-                    .iter()
-                    .flat_map(|&e| mesh.elements[e].nodes)
-                    .flat_map(|node| mesh.dofs[node].iter().flatten().copied())
-                    .max()
-                    .map_or(n_b, |d| d + 1);
-                let room = support_room(&mut factor, n_b, deck_end, sample);
-                let capacity = (COLUMNS_PER_WHEEL * wheels).min(n_b).max(1);
-                let mut cache = ColumnCache::with_room(dof_x, deck_end, capacity, room);
-                cache.reserve_wheels(contacts.len());
+                counters.numeric_factorizations += 1;
                 PathData::LowRank(Box::new(LowRankData {
-                    factor,
-                    cache,
+                    bridge,
                     vehicle_inverse,
                     coupling,
-                    work: ContactWork::new(contacts.len(), policy),
                 }))
             }
             SolvePath::Monolithic => PathData::Monolithic { bridge_lower },
@@ -200,39 +205,65 @@ impl StepOperator {
             rayleigh,
             vehicles,
             contacts,
+            modal,
             ..
         } = model;
         let rayleigh = *rayleigh;
         let co = self.coefficients;
-        // The dense bridge solve forms x₀'s free part A_b⁻¹(M·p_m + b·K·p_c) at once; the
-        // contact loads then enter through b (below) instead of the right-hand side.
-        let dense = match &self.path {
-            PathData::LowRank(data) => match &data.factor {
-                BridgeFactor::Dense(inverse, _) => Some(&**inverse),
-                BridgeFactor::Sparse(_) => None,
+        let free = match &self.path {
+            PathData::LowRank(data) => match &data.bridge {
+                BridgePart::Nodal(nodal) if matches!(nodal.factor, BridgeFactor::Dense(..)) => {
+                    Free::Dense
+                }
+                BridgePart::Nodal(_) => Free::Sparse,
+                BridgePart::Modal(_) => Free::Modal,
             },
-            PathData::Monolithic { .. } => None,
+            PathData::Monolithic { .. } => Free::Sparse,
         };
-        match dense {
-            Some(inverse) => {
-                let n = state.bridge.len();
-                bridge_predictors(&co, rayleigh, &state.bridge, work);
-                inverse.free_response(
-                    &work.predictor_mass[..n],
-                    &work.predictor_damping[..n],
-                    rayleigh.stiffness,
-                    &mut work.rhs_bridge,
-                );
-            }
-            None => bridge_rhs(&co, bridge, rayleigh, &state.bridge, work),
+        // The bridge's part first: the vehicles' right-hand side reuses the predictor scratch.
+        let n = state.bridge.len();
+        match &mut self.path {
+            PathData::LowRank(data) => match &mut data.bridge {
+                // The dense bridge solve forms x₀'s free part A_b⁻¹(M·p_m + b·K·p_c) at once;
+                // the contact loads then enter through b (below) instead of the right-hand
+                // side.
+                BridgePart::Nodal(nodal) if matches!(nodal.factor, BridgeFactor::Dense(..)) => {
+                    let BridgeFactor::Dense(inverse, _) = &nodal.factor else {
+                        return Err(SingularStep);
+                    };
+                    bridge_predictors(&co, rayleigh, &state.bridge, work);
+                    inverse.free_response(
+                        &work.predictor_mass[..n],
+                        &work.predictor_damping[..n],
+                        rayleigh.stiffness,
+                        &mut work.rhs_bridge,
+                    );
+                }
+                BridgePart::Nodal(_) => bridge_rhs(&co, bridge, rayleigh, &state.bridge, work),
+                BridgePart::Modal(step) => {
+                    let Some(basis) = modal else {
+                        return Err(SingularStep);
+                    };
+                    bridge_predictors(&co, rayleigh, &state.bridge, work);
+                    step.free_response(
+                        basis,
+                        &work.shapes,
+                        contacts,
+                        &work.targets,
+                        &work.predictor_mass[..n],
+                        &work.predictor_damping[..n],
+                        &mut work.rhs_bridge,
+                    );
+                }
+            },
+            PathData::Monolithic { .. } => bridge_rhs(&co, bridge, rayleigh, &state.bridge, work),
         }
-        let loads_in_b = dense.is_some();
         vehicle_rhs(&co, vehicles, &self.cars, state, work);
         for (c, spec) in contacts.iter().enumerate() {
             // The contact target t and static load P reach the road as −(k·t + P)·Nᵀ and the
             // wheel as +k·t (see `contact`).
             let t = work.targets[c];
-            if !loads_in_b {
+            if free == Free::Sparse {
                 work.shapes[c].scatter(-(spec.k * t + spec.static_force), &mut work.rhs_bridge);
             }
             work.rhs_vehicle[spec.vehicle_dof] += spec.k * t;
@@ -240,27 +271,31 @@ impl StepOperator {
         match &mut self.path {
             PathData::LowRank(data) => {
                 let LowRankData {
-                    factor,
-                    cache,
+                    bridge: part,
                     vehicle_inverse,
                     coupling,
-                    work: cw,
                 } = &mut **data;
-                // The wheels on the deck guide the eviction of cached columns.
-                cache.next_step_at(
-                    work.shapes
-                        .iter()
-                        .zip(&work.positions)
-                        .filter(|(shape, _)| shape.len > 0)
-                        .map(|(_, &x)| x),
-                );
-                for shape in &work.shapes {
-                    for (dof, _) in shape.entries() {
-                        counters.column_solves += cache.ensure(dof, factor);
+                match part {
+                    BridgePart::Nodal(nodal) => {
+                        let NodalPart { factor, cache, .. } = &mut **nodal;
+                        // The wheels on the deck guide the eviction of cached columns.
+                        cache.next_step_at(
+                            work.shapes
+                                .iter()
+                                .zip(&work.positions)
+                                .filter(|(shape, _)| shape.len > 0)
+                                .map(|(_, &x)| x),
+                        );
+                        for shape in &work.shapes {
+                            for (dof, _) in shape.entries() {
+                                counters.column_solves += cache.ensure(dof, factor);
+                            }
+                        }
+                        if free == Free::Sparse {
+                            factor.solve_in_place(&mut work.rhs_bridge);
+                        }
                     }
-                }
-                if !loads_in_b {
-                    factor.solve_in_place(&mut work.rhs_bridge);
+                    BridgePart::Modal(_) => {}
                 }
                 // z = A_v⁻¹ f_v per vehicle, and b = K Eᵀ z.
                 for ((v, inv), cars) in vehicles.iter().zip(vehicle_inverse.iter()).zip(&self.cars)
@@ -274,16 +309,34 @@ impl StepOperator {
                         );
                     }
                 }
+                let b = match part {
+                    BridgePart::Nodal(nodal) => &mut nodal.work.b,
+                    BridgePart::Modal(step) => &mut step.b,
+                };
                 for (c, spec) in contacts.iter().enumerate() {
-                    cw.b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
-                    if loads_in_b {
+                    b[c] = spec.k * self.vehicle_solution[spec.vehicle_dof];
+                    if free == Free::Dense {
                         // x₀ = x_free − A_b⁻¹ U g with the loads g = k·t + P: solving with
                         // b − g gives the same y, and h + g in place of h, so the correction
                         // x_free − A_b⁻¹ U (h + g) is x₀ − A_b⁻¹ U h.
-                        cw.b[c] -= spec.k * work.targets[c] + spec.static_force;
+                        b[c] -= spec.k * work.targets[c] + spec.static_force;
                     }
                 }
-                if !correct_bridge(&work.shapes, coupling, cache, &mut work.rhs_bridge, cw) {
+                let (solved, y) = match part {
+                    BridgePart::Nodal(nodal) => {
+                        let NodalPart {
+                            cache, work: cw, ..
+                        } = &mut **nodal;
+                        (
+                            correct_bridge(&work.shapes, coupling, cache, &mut work.rhs_bridge, cw),
+                            &cw.y,
+                        )
+                    }
+                    BridgePart::Modal(step) => {
+                        (step.correct(coupling, &mut work.rhs_bridge), &step.y)
+                    }
+                };
+                if !solved {
                     return Err(SingularStep);
                 }
                 // x_v = z + A_v⁻¹ E K y.
@@ -291,7 +344,7 @@ impl StepOperator {
                     let v = &vehicles[spec.vehicle];
                     let inv = &vehicle_inverse[spec.vehicle];
                     let col = spec.vehicle_dof - v.offset;
-                    let s = spec.k * cw.y[c];
+                    let s = spec.k * y[c];
                     if s == 0.0 {
                         continue; // off the deck: adds exact zeros
                     }
@@ -322,7 +375,14 @@ impl StepOperator {
         for (c, spec) in contacts.iter().enumerate() {
             let v = &vehicles[spec.vehicle];
             let wheel = state.vehicles[spec.vehicle].dofs.d[spec.vehicle_dof - v.offset];
-            let elongation = wheel - work.shapes[c].apply(&state.bridge.d) - work.targets[c];
+            let road = match &self.path {
+                PathData::LowRank(data) => match &data.bridge {
+                    BridgePart::Modal(step) => step.road(c, &state.bridge.d),
+                    BridgePart::Nodal(_) => work.shapes[c].apply(&state.bridge.d),
+                },
+                PathData::Monolithic { .. } => work.shapes[c].apply(&state.bridge.d),
+            };
+            let elongation = wheel - road - work.targets[c];
             state.contacts[c].force = match spec.direction {
                 Direction::Vertical => spec.static_force - spec.k * elongation,
                 Direction::Longitudinal => spec.k * elongation,
@@ -333,6 +393,57 @@ impl StepOperator {
         }
         Ok(())
     }
+}
+
+/// The finite-element bridge's part of the low-rank path around its factor: the column cache
+/// sized for the wheels and the reach of the columns, and the contact system's scratch.
+fn nodal_part(model: &Model, mut factor: BridgeFactor) -> BridgePart {
+    let Model {
+        mesh,
+        vehicles,
+        contacts,
+        ..
+    } = model;
+    let n_b = mesh.n_free;
+    let wheels: usize = vehicles.iter().map(|v| v.model.wheels.len()).sum();
+    let mut dof_x = vec![0.0; n_b];
+    for (node, dofs) in mesh.nodes.iter().zip(&mesh.dofs) {
+        for dof in dofs.iter().flatten() {
+            dof_x[*dof] = node.x;
+        }
+    }
+    // One vehicle keeps its contacts' order: its results are those of the dense
+    // solve, to the bit.
+    let policy = if vehicles.len() > 1 {
+        ContactOrder::OwnOrAlongDeck
+    } else {
+        ContactOrder::Own
+    };
+    // Room per slot for the support of a column, from those of the nodes at every
+    // eighth of the deck; 24 columns per wheel hold those a paper vehicle's front
+    // axle solved until its rear axle needs them.
+    let deck = &mesh.deck_elements;
+    let sample = (0..=8)
+        .filter(|_| !deck.is_empty())
+        .map(|k| mesh.elements[deck[k * (deck.len() - 1) / 8]].nodes[0])
+        .flat_map(|node| mesh.dofs[node].iter().flatten().copied());
+    // The deck's DOFs are numbered first (see `Mesh`): they end after those of its
+    // last node.
+    let deck_end = deck
+        .iter()
+        .flat_map(|&e| mesh.elements[e].nodes)
+        .flat_map(|node| mesh.dofs[node].iter().flatten().copied())
+        .max()
+        .map_or(n_b, |d| d + 1);
+    let room = support_room(&mut factor, n_b, deck_end, sample);
+    let capacity = (COLUMNS_PER_WHEEL * wheels).min(n_b).max(1);
+    let mut cache = ColumnCache::with_room(dof_x, deck_end, capacity, room);
+    cache.reserve_wheels(contacts.len());
+    BridgePart::Nodal(Box::new(NodalPart {
+        factor,
+        cache,
+        work: ContactWork::new(contacts.len(), policy),
+    }))
 }
 
 /// The Newmark predictors of the bridge: `p_m + a·p_c` into `work.predictor_mass` and

@@ -1,12 +1,15 @@
 //! Reading the response: a view of each vehicle (DOFs, wheel forces, channels), the deck at any point (Hermite and
 //! linear interpolation of the element under it), and the pier base reactions.
+use super::contact::{shape_at, ContactShape};
 use super::Simulation;
 use crate::assembly::element_matrices;
 use crate::element::wheel::{hermite, hermite_second_derivative, linear};
 use crate::mesh::{THETA, U, W};
+use crate::modal::ModalBasis;
 use crate::outputs::{DeckResponse, Kin, PierBaseForces};
-use crate::vehicle::VehicleView;
+use crate::vehicle::{Direction, VehicleView};
 use nalgebra::SVector;
+use std::collections::HashMap;
 
 impl Simulation {
     /// The response of vehicle `k` (panics if `k` is out of range): a view that reads the
@@ -52,28 +55,81 @@ impl Simulation {
         let lin = linear(s, l);
         let bending = [dof(a, W), dof(a, THETA), dof(b, W), dof(b, THETA)];
         let axial = [dof(a, U), dof(b, U)];
-        let sample = |values: &[f64], weights: &[f64], dofs: &[Option<usize>]| -> f64 {
-            weights
-                .iter()
-                .zip(dofs)
-                .map(|(w, d)| d.map_or(0.0, |d| w * values[d]))
-                .sum()
+        let bending = self.dof_kin(bending);
+        let axial = self.dof_kin(axial);
+        let sample = |weights: &[f64], kin: &[Kin]| Kin {
+            d: weights.iter().zip(kin).map(|(w, k)| w * k.d).sum(),
+            v: weights.iter().zip(kin).map(|(w, k)| w * k.v).sum(),
+            a: weights.iter().zip(kin).map(|(w, k)| w * k.a).sum(),
         };
-        let q = &self.state.bridge;
         let section = self.model.mesh.elements[element].section;
         DeckResponse {
-            w: Kin {
-                d: sample(&q.d, &n, &bending),
-                v: sample(&q.v, &n, &bending),
-                a: sample(&q.a, &n, &bending),
-            },
-            u: Kin {
-                d: sample(&q.d, &lin, &axial),
-                v: sample(&q.v, &lin, &axial),
-                a: sample(&q.a, &lin, &axial),
-            },
-            moment: section.e * section.inertia * sample(&q.d, &n2, &bending),
+            w: sample(&n, &bending),
+            u: sample(&lin, &axial),
+            moment: section.e * section.inertia * sample(&n2, &bending).d,
         }
+    }
+
+    /// Displacement, velocity and acceleration of each of `dofs` (zero for a fixed DOF): the
+    /// state's for the finite-element bridge; for a modal one, read through the mode shapes,
+    /// the displacement with the static correction of the modes left out (see
+    /// [`crate::modal`]), each DOF computed once per state.
+    fn dof_kin<const N: usize>(&self, dofs: [Option<usize>; N]) -> [Kin; N] {
+        let q = &self.state.bridge;
+        let Some(basis) = &self.model.modal else {
+            return dofs.map(|d| {
+                d.map_or(Kin::default(), |d| Kin {
+                    d: q.d[d],
+                    v: q.v[d],
+                    a: q.a[d],
+                })
+            });
+        };
+        let mut readout = self
+            .readout
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let Readout {
+            loads,
+            modal,
+            values,
+        } = &mut *readout;
+        let loads = loads.get_or_insert_with(|| self.deck_loads());
+        let modal = modal.get_or_insert_with(|| {
+            let modal_static = basis.static_modal_response(loads);
+            ModalBasis::interleave([&q.d, &q.v, &q.a, &modal_static])
+        });
+        dofs.map(|d| {
+            d.map_or(Kin::default(), |d| {
+                *values.entry(d).or_insert_with(|| {
+                    let [dis, vel, acc, modal_static] = basis.values(d, modal);
+                    Kin {
+                        d: dis + basis.static_response(d, loads) - modal_static,
+                        v: vel,
+                        a: acc,
+                    }
+                })
+            })
+        })
+    }
+
+    /// The loads of the wheels on the deck now, each with its shape row: `−R` vertically
+    /// (the compression R pushes the deck down) and `Rx` longitudinally.
+    fn deck_loads(&self) -> Vec<(ContactShape, f64)> {
+        self.model
+            .contacts
+            .iter()
+            .zip(&self.state.contacts)
+            .filter_map(|(spec, contact)| {
+                let x = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+                let shape = shape_at(&self.model.mesh, x, spec.direction)?;
+                let force = match spec.direction {
+                    Direction::Vertical => -contact.force,
+                    Direction::Longitudinal => contact.force,
+                };
+                Some((shape, force))
+            })
+            .collect()
     }
 
     /// The reactions of the foundation on pier `k` (0 = leftmost): the base node's row of the
@@ -85,11 +141,10 @@ impl Simulation {
         let element = pier.elements[0];
         let (ke, me) = element_matrices(&self.model.mesh, element);
         let dofs = self.model.mesh.element_dofs(element);
-        let gather = |values: &[f64]| {
-            SVector::<f64, 6>::from_iterator(dofs.iter().map(|d| d.map_or(0.0, |d| values[d])))
-        };
-        let q = &self.state.bridge;
-        let (d, v, a) = (gather(&q.d), gather(&q.v), gather(&q.a));
+        let kin = self.dof_kin(dofs);
+        let d = SVector::<f64, 6>::from_iterator(kin.iter().map(|k| k.d));
+        let v = SVector::<f64, 6>::from_iterator(kin.iter().map(|k| k.v));
+        let a = SVector::<f64, 6>::from_iterator(kin.iter().map(|k| k.a));
         let r = self.model.rayleigh;
         let f = ke * d + (me * r.mass + ke * r.stiffness) * v + me * a;
         // The base is the element's start node (piers are meshed from the base up).
@@ -98,5 +153,26 @@ impl Simulation {
             axial: f[1],
             moment: f[2],
         }
+    }
+}
+
+/// What the outputs of a modal bridge have read of the current state: the wheel loads on the
+/// deck; the modal displacements, velocities, accelerations and the loads' static response
+/// in the kept modes, interleaved ([`ModalBasis::values`]); and per finite-element DOF its
+/// displacement (statically corrected), velocity and acceleration. Emptied whenever the state
+/// changes.
+#[derive(Debug, Default)]
+pub(super) struct Readout {
+    loads: Option<Vec<(ContactShape, f64)>>,
+    modal: Option<Vec<[f64; 4]>>,
+    values: HashMap<usize, Kin>,
+}
+
+impl Readout {
+    /// Forgets what was read (the state changed).
+    pub(super) fn clear(&mut self) {
+        self.loads = None;
+        self.modal = None;
+        self.values.clear();
     }
 }

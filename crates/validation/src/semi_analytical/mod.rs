@@ -160,6 +160,7 @@ impl SemiAnalyticalConfig {
             roughness: self.roughness.clone(),
             solve_path: Default::default(),
             bridge_solve: Default::default(),
+            bridge_model: Default::default(),
         }
         .validate()?;
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {

@@ -1,0 +1,195 @@
+//! The bridge's part of a low-rank step in modal coordinates (see [`crate::modal`]): its
+//! Newmark matrix `A = c_m·I + c_c·(a·I + b·Ω²) + Ω²` is diagonal, so the free response is a
+//! division per mode, and the contact system is formed from the wheels' modal shape rows.
+//!
+//! The equations are those of [`super::low_rank`] with `A_b` diagonal and the columns of `U`
+//! the rows `N Φ`: `x₀ = A⁻¹ (f − U g)`, `(I + F H) y = Uᵀ x₀ + F b` with `F = Uᵀ A⁻¹ U`,
+//! `h = H y − b` and `x = x₀ − A⁻¹ U h`. Every column of U is dense over the modes, so F is
+//! formed in full and the small system solved dense: O(m²·modes + m³) for m contacts.
+use super::contact::{ContactShape, ContactSpec};
+use super::contact_system::ContactCoupling;
+use super::dense::{band_lu_solve_in_place, Band};
+use crate::damping::Rayleigh;
+use crate::modal::ModalBasis;
+use crate::newmark::NewmarkCoefficients;
+
+/// The constant data and scratch of the modal bridge for one step length.
+#[derive(Debug)]
+pub struct ModalStep {
+    /// `1 / Aᵢ` per mode.
+    inverse: Vec<f64>,
+    /// `b·ωᵢ²`: the stiffness-proportional damping per mode.
+    stiffness_damping: Vec<f64>,
+    /// Per contact, its shape row over the modes (contact after contact).
+    rows: Vec<f64>,
+    /// Per contact, `A⁻¹` times its row.
+    scaled: Vec<f64>,
+    /// Per contact, whether it is on the deck this step.
+    on_deck: Vec<bool>,
+    /// `F`, then the system `I + F H` in full band storage, and its right-hand side.
+    flexibility: Vec<f64>,
+    system: Vec<f64>,
+    /// `b = K Eᵀ A_v⁻¹ f_v`, on entry to [`ModalStep::correct`].
+    pub b: Vec<f64>,
+    /// The road displacements y of the contact system.
+    pub y: Vec<f64>,
+    h: Vec<f64>,
+}
+
+impl ModalStep {
+    /// The diagonal Newmark matrix of `basis` for the coefficients `co`, and scratch for
+    /// `contacts` contacts.
+    pub fn new(
+        basis: &ModalBasis,
+        co: &NewmarkCoefficients,
+        rayleigh: Rayleigh,
+        contacts: usize,
+    ) -> ModalStep {
+        let r = basis.modes();
+        let stiffness_damping: Vec<f64> = basis
+            .omega
+            .iter()
+            .map(|w| rayleigh.stiffness * w * w)
+            .collect();
+        let inverse = basis
+            .omega
+            .iter()
+            .zip(&stiffness_damping)
+            .map(|(w, bw2)| 1.0 / (co.mass + co.damping * (rayleigh.mass + bw2) + w * w))
+            .collect();
+        let m = contacts;
+        let band = full_band(m);
+        ModalStep {
+            inverse,
+            stiffness_damping,
+            rows: vec![0.0; m * r],
+            scaled: vec![0.0; m * r],
+            on_deck: vec![false; m],
+            flexibility: vec![0.0; m * m],
+            system: vec![0.0; m * band.width()],
+            b: vec![0.0; m],
+            y: vec![0.0; m],
+            h: vec![0.0; m],
+        }
+    }
+
+    /// The free response `x₀ = A⁻¹ (M·p_m' + b·Ω²·p_c − U g)` into `x`, from the predictors
+    /// (`predictor_mass` holds `p_m + a·p_c`, as for the finite-element bridge; M = I) and the
+    /// contact loads `g = k·t + P`; also forms the contacts' modal rows from `shapes`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn free_response(
+        &mut self,
+        basis: &ModalBasis,
+        shapes: &[ContactShape],
+        contacts: &[ContactSpec],
+        targets: &[f64],
+        predictor_mass: &[f64],
+        predictor_damping: &[f64],
+        x: &mut [f64],
+    ) {
+        let r = basis.modes();
+        for i in 0..r {
+            x[i] = predictor_mass[i] + self.stiffness_damping[i] * predictor_damping[i];
+        }
+        for (c, (shape, spec)) in shapes.iter().zip(contacts).enumerate() {
+            self.on_deck[c] = shape.len > 0;
+            let row = &mut self.rows[c * r..(c + 1) * r];
+            if !self.on_deck[c] {
+                continue;
+            }
+            basis.shape_row(shape, row);
+            let g = spec.k * targets[c] + spec.static_force;
+            for (x, p) in x.iter_mut().zip(row.iter()) {
+                *x -= g * p;
+            }
+            for ((s, p), inv) in self.scaled[c * r..(c + 1) * r]
+                .iter_mut()
+                .zip(row.iter())
+                .zip(&self.inverse)
+            {
+                *s = p * inv;
+            }
+        }
+        for (x, inv) in x.iter_mut().zip(&self.inverse) {
+            *x *= inv;
+        }
+    }
+
+    /// Solves the contact system and applies the correction `x ← x₀ − A⁻¹ U h` in place (`x`
+    /// holds x₀, [`ModalStep::b`] holds b); y is left in [`ModalStep::y`]. Returns false if
+    /// the small system is singular.
+    pub fn correct(&mut self, coupling: &ContactCoupling, x: &mut [f64]) -> bool {
+        let m = self.on_deck.len();
+        let r = self.inverse.len();
+        if !self.on_deck.iter().any(|&d| d) {
+            self.y.iter_mut().for_each(|y| *y = 0.0);
+            return true;
+        }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+        // F[c][d] = (N Φ)_c · A⁻¹ (N Φ)_d, zero for a contact off the deck; y₀ = Uᵀ x₀.
+        for c in 0..m {
+            let row_c = &self.rows[c * r..(c + 1) * r];
+            for d in 0..m {
+                self.flexibility[c * m + d] = if self.on_deck[c] && self.on_deck[d] {
+                    dot(row_c, &self.scaled[d * r..(d + 1) * r])
+                } else {
+                    0.0
+                };
+            }
+            self.y[c] = if self.on_deck[c] { dot(row_c, x) } else { 0.0 };
+        }
+        // I + F H and y₀ + F b.
+        let band = full_band(m);
+        self.system.iter_mut().for_each(|s| *s = 0.0);
+        for c in 0..m {
+            self.system[band.index(c, c)] = 1.0;
+            for d in 0..m {
+                let f = self.flexibility[c * m + d];
+                if f == 0.0 {
+                    continue;
+                }
+                for (e, value) in coupling.row(d) {
+                    self.system[band.index(c, e)] += f * value;
+                }
+                self.y[c] += f * self.b[d];
+            }
+        }
+        if !band_lu_solve_in_place(&mut self.system, band, &mut self.y) {
+            return false;
+        }
+        for (c, h) in self.h.iter_mut().enumerate() {
+            *h = coupling.row(c).map(|(d, v)| v * self.y[d]).sum::<f64>() - self.b[c];
+        }
+        for c in (0..m).filter(|&c| self.on_deck[c]) {
+            let h = self.h[c];
+            for (x, s) in x.iter_mut().zip(&self.scaled[c * r..(c + 1) * r]) {
+                *x -= h * s;
+            }
+        }
+        true
+    }
+
+    /// The road displacement `(N Φ)_c · q` under contact c for modal displacements `q` (the
+    /// rows of the last [`ModalStep::free_response`]; zero off the deck).
+    pub fn road(&self, c: usize, q: &[f64]) -> f64 {
+        if !self.on_deck[c] {
+            return 0.0;
+        }
+        let r = self.inverse.len();
+        self.rows[c * r..(c + 1) * r]
+            .iter()
+            .zip(q)
+            .map(|(p, q)| p * q)
+            .sum()
+    }
+}
+
+/// A band that holds the whole of an `m × m` matrix.
+fn full_band(m: usize) -> Band {
+    let w = m.saturating_sub(1);
+    Band {
+        n: m,
+        lower: w,
+        upper: w,
+    }
+}

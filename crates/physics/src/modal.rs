@@ -1,0 +1,297 @@
+//! The bridge in modal coordinates: the lowest natural modes of its finite-element model,
+//! mass-normalized, `u = Φ q` with `Φᵀ M Φ = I` and `Φᵀ K Φ = Ω² = diag(ω²)`. Rayleigh damping
+//! `C = a·M + b·K` is diagonal in them, `Φᵀ C Φ = a·I + b·Ω²`, so each mode is a damped
+//! oscillator `q̈ᵢ + (a + b·ωᵢ²) q̇ᵢ + ωᵢ² qᵢ = φᵢᵀ F` and the bridge's Newmark matrix is
+//! diagonal.
+//!
+//! A wheel's road displacement `N·u` becomes `(N Φ)·q`: its shape row over the deck element's
+//! DOFs (Hermite or linear weights) times those DOFs' rows of Φ. A load `f·Nᵀ` becomes the
+//! modal load `f·(N Φ)ᵀ`. The deck and pier responses read the DOFs they need back as rows of
+//! Φ times q.
+//!
+//! With every mode kept the modal model is the finite-element one in other coordinates; the
+//! truncation leaves out the bridge's response above the highest kept frequency. The modes
+//! left out still answer the wheel loads statically, which matters most for stiff load paths
+//! (the deck's axial stiffness carrying a braking force to the piers): the displacements that
+//! the outputs read are recovered with that static part, the mode-acceleration method,
+//! `u = Φ q + (K⁻¹ − Φ Ω⁻² Φᵀ) f` for the contact loads f at that moment
+//! ([`ModalBasis::static_response`] less [`ModalBasis::static_modal_response`]).
+//! The rows of K⁻¹ are solved with a factor of K as the outputs first ask for them.
+//! docs/model.md gives the accuracy against the number of modes.
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use super::assembly::BridgeMatrices;
+use super::config::{ModeSelection, MAX_MODES};
+use super::coupled::ContactShape;
+use super::damping::{lowest_modes, modes_work, MODES_WORK_LIMIT};
+use super::error::check::out_of_range;
+use super::error::{Param, PhysicsError};
+use super::sparse::Cholesky;
+
+/// The modes a modal bridge keeps.
+#[derive(Debug)]
+pub struct ModalBasis {
+    /// Natural circular frequencies ωᵢ (rad/s), ascending.
+    pub omega: Vec<f64>,
+    /// The mode shapes by finite-element DOF: row `d` (the `modes()` entries from `d·modes()`)
+    /// holds DOF d's entry of every mode.
+    shapes: Vec<f64>,
+    /// The static flexibility, for the static correction of the outputs.
+    flexibility: Mutex<Flexibility>,
+}
+
+/// A factor of the bridge's stiffness and the rows of its inverse solved so far.
+struct Flexibility {
+    stiffness: Cholesky,
+    rows: HashMap<usize, Vec<f64>>,
+}
+
+impl std::fmt::Debug for Flexibility {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Flexibility")
+            .field("rows solved", &self.rows.len())
+            .finish()
+    }
+}
+
+/// The first number of modes tried when they are chosen by frequency; doubled until the
+/// highest found lies above the limit.
+const FIRST_TRY: usize = 16;
+
+impl ModalBasis {
+    /// The modes of `bridge` that `selection` asks for.
+    pub fn new(
+        bridge: &BridgeMatrices,
+        selection: ModeSelection,
+    ) -> Result<ModalBasis, PhysicsError> {
+        let n = bridge.stiffness.n();
+        let (values, vectors) = match selection {
+            ModeSelection::Count(count) => {
+                if modes_work(n, count) > MODES_WORK_LIMIT {
+                    return Err(out_of_range(
+                        Param::ModeCount,
+                        count as f64,
+                        "few enough for the eigensolve's work limit on this bridge (DOFs x (2 x modes)^2 below 3e10, docs/model.md)",
+                    ));
+                }
+                lowest_modes(bridge, count.min(n))?
+            }
+            ModeSelection::UpTo(hz) => {
+                let limit = (2.0 * std::f64::consts::PI * hz).powi(2);
+                let mut tried = FIRST_TRY.min(n);
+                loop {
+                    let (values, vectors) = lowest_modes(bridge, tried)?;
+                    let below = values.iter().take_while(|&&l| l <= limit).count();
+                    if below == 0 {
+                        return Err(out_of_range(
+                            Param::MaxFrequency,
+                            hz,
+                            "at least the bridge's lowest natural frequency",
+                        ));
+                    }
+                    if below < tried || tried == n {
+                        break (
+                            values[..below].to_vec(),
+                            vectors.columns(0, below).into_owned(),
+                        );
+                    }
+                    let next = (2 * tried).min(n).min(MAX_MODES);
+                    if tried >= MAX_MODES || modes_work(n, next) > MODES_WORK_LIMIT {
+                        return Err(out_of_range(
+                            Param::MaxFrequency,
+                            hz,
+                            "low enough for at most 2000 modes, within the eigensolve's work limit on this bridge (docs/model.md)",
+                        ));
+                    }
+                    tried = next;
+                }
+            }
+        };
+        let modes = values.len();
+        let mut shapes = vec![0.0; n * modes];
+        for i in 0..modes {
+            for d in 0..n {
+                shapes[d * modes + i] = vectors[(d, i)];
+            }
+        }
+        let lower: Vec<_> = bridge.stiffness.lower_entries().collect();
+        let stiffness = Cholesky::new(n, &lower, "bridge stiffness")?;
+        Ok(ModalBasis {
+            omega: values.iter().map(|&l| l.max(0.0).sqrt()).collect(),
+            shapes,
+            flexibility: Mutex::new(Flexibility {
+                stiffness,
+                rows: HashMap::new(),
+            }),
+        })
+    }
+
+    /// The modal coordinates of the static response of the kept modes to the loads
+    /// `(shape, f)` on the deck (a force f along the shape's direction, `f·Nᵀ` on the
+    /// bridge): `Ω⁻² Φᵀ f`.
+    pub fn static_modal_response(&self, loads: &[(ContactShape, f64)]) -> Vec<f64> {
+        let mut modal = vec![0.0; self.modes()];
+        let mut row = vec![0.0; self.modes()];
+        for (shape, f) in loads {
+            self.shape_row(shape, &mut row);
+            for ((z, p), w) in modal.iter_mut().zip(&row).zip(&self.omega) {
+                *z += f * p / (w * w);
+            }
+        }
+        modal
+    }
+
+    /// The static displacement of finite-element DOF `dof` under the same loads, of the whole
+    /// finite-element bridge: `(K⁻¹ f)[dof]`.
+    pub fn static_response(&self, dof: usize, loads: &[(ContactShape, f64)]) -> f64 {
+        let mut flexibility = self
+            .flexibility
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let Flexibility { stiffness, rows } = &mut *flexibility;
+        // K is symmetric: its inverse's row is the solution for the unit load at `dof`.
+        let row = rows.entry(dof).or_insert_with(|| {
+            let mut e = vec![0.0; stiffness.n()];
+            e[dof] = 1.0;
+            stiffness.solve_in_place(&mut e);
+            e
+        });
+        loads.iter().map(|(shape, f)| f * shape.apply(row)).sum()
+    }
+
+    /// The number of modes kept.
+    #[inline]
+    pub fn modes(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// Finite-element DOF `dof`'s entry of every mode.
+    #[inline]
+    pub fn row(&self, dof: usize) -> &[f64] {
+        let r = self.modes();
+        &self.shapes[dof * r..(dof + 1) * r]
+    }
+
+    /// Finite-element DOF `dof`'s value for modal coordinates `q`: `Φ[dof, :]·q`.
+    #[inline]
+    pub fn value(&self, dof: usize, q: &[f64]) -> f64 {
+        self.row(dof).iter().zip(q).map(|(p, q)| p * q).sum()
+    }
+
+    /// Four sets of modal coordinates side by side (see [`ModalBasis::values`]).
+    pub fn interleave(sets: [&[f64]; 4]) -> Vec<[f64; 4]> {
+        (0..sets[0].len()).map(|i| sets.map(|set| set[i])).collect()
+    }
+
+    /// DOF `dof`'s value for each of four sets of modal coordinates (displacement, velocity,
+    /// acceleration, ...), interleaved by [`ModalBasis::interleave`]: one pass over its row
+    /// of Φ, where each mode's entry scales the four sets at once (a vector operation) and
+    /// four modes are summed apart, so no sum waits on the one before.
+    pub fn values(&self, dof: usize, sets: &[[f64; 4]]) -> [f64; 4] {
+        const UNROLL: usize = 4;
+        let row = self.row(dof);
+        let mut sums = [[0.0; 4]; UNROLL];
+        let whole = row.len() / UNROLL * UNROLL;
+        for (p, q) in row[..whole]
+            .chunks_exact(UNROLL)
+            .zip(sets[..whole].chunks_exact(UNROLL))
+        {
+            for j in 0..UNROLL {
+                for k in 0..4 {
+                    sums[j][k] += p[j] * q[j][k];
+                }
+            }
+        }
+        let mut out = [0.0; 4];
+        for (p, q) in row[whole..].iter().zip(&sets[whole..]) {
+            for k in 0..4 {
+                out[k] += p * q[k];
+            }
+        }
+        for sum in &sums {
+            for k in 0..4 {
+                out[k] += sum[k];
+            }
+        }
+        out
+    }
+
+    /// A contact's shape row in modal coordinates, `N Φ`, into `out` (zeros off the deck).
+    pub fn shape_row(&self, shape: &ContactShape, out: &mut [f64]) {
+        out.iter_mut().for_each(|x| *x = 0.0);
+        for (dof, w) in shape.entries() {
+            for (o, p) in out.iter_mut().zip(self.row(dof)) {
+                *o += w * p;
+            }
+        }
+    }
+
+    /// Adds the modal load `Φᵀ f` of the finite-element load `f` to `out`.
+    pub fn project_add(&self, f: &[f64], out: &mut [f64]) {
+        for (d, &fd) in f.iter().enumerate() {
+            if fd != 0.0 {
+                for (o, p) in out.iter_mut().zip(self.row(d)) {
+                    *o += fd * p;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::BridgeConfig;
+    use crate::mesh::Mesh;
+
+    #[test]
+    fn modes_are_mass_orthonormal_and_diagonalize_the_stiffness() {
+        let bridge = BridgeMatrices::assemble(&Mesh::viaduct(&BridgeConfig::paper_example2()));
+        let basis = ModalBasis::new(&bridge, ModeSelection::Count(12)).unwrap();
+        let n = bridge.stiffness.n();
+        let column = |i: usize| (0..n).map(|d| basis.row(d)[i]).collect::<Vec<_>>();
+        for i in 0..basis.modes() {
+            let (mut mi, mut ki) = (vec![0.0; n], vec![0.0; n]);
+            bridge.mass.mul_add(1.0, &column(i), &mut mi);
+            bridge.stiffness.mul_add(1.0, &column(i), &mut ki);
+            for j in 0..basis.modes() {
+                let phi_j = column(j);
+                let m: f64 = mi.iter().zip(&phi_j).map(|(a, b)| a * b).sum();
+                let k: f64 = ki.iter().zip(&phi_j).map(|(a, b)| a * b).sum();
+                let (m_ref, k_ref) = if i == j {
+                    (1.0, basis.omega[i].powi(2))
+                } else {
+                    (0.0, 0.0)
+                };
+                // Round-off of sums over ~100 terms (mass) and of the stiffness's
+                // cancellation of axial and bending terms (scale ω_max²).
+                assert!((m - m_ref).abs() < 1e-10, "m[{i}][{j}] = {m}");
+                let scale = basis.omega[basis.modes() - 1].powi(2);
+                assert!((k - k_ref).abs() < 1e-8 * scale, "k[{i}][{j}] = {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn modes_up_to_a_frequency_are_those_below_it() {
+        let bridge = BridgeMatrices::assemble(&Mesh::viaduct(&BridgeConfig::paper_example2()));
+        let all = ModalBasis::new(&bridge, ModeSelection::Count(40)).unwrap();
+        let f = |i: usize| all.omega[i] / (2.0 * std::f64::consts::PI);
+        // A limit between the 20th and 21st modes keeps 20 (found after one doubling).
+        let limit = 0.5 * (f(19) + f(20));
+        let up_to = ModalBasis::new(&bridge, ModeSelection::UpTo(limit)).unwrap();
+        assert_eq!(up_to.modes(), 20);
+        for i in 0..20 {
+            assert!((up_to.omega[i] - all.omega[i]).abs() <= 1e-9 * all.omega[i]);
+        }
+        let below_first = 0.5 * f(0);
+        assert!(matches!(
+            ModalBasis::new(&bridge, ModeSelection::UpTo(below_first)),
+            Err(PhysicsError::ParamOutOfRange {
+                param: Param::MaxFrequency,
+                ..
+            })
+        ));
+    }
+}
