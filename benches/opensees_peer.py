@@ -170,7 +170,7 @@ def fmt(us):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="smoke run: few steps and runs")
-    ap.add_argument("--cases", default="ex2,30,300", help="comma list of ex2, 30, 300, 30x10, 300x10")
+    ap.add_argument("--cases", default="ex2,30,300", help="comma list of ex2, 30, 300 and <spans>x<vehicles> (30x10, 300x20)")
     ap.add_argument("--systems", default="BandSPD,ProfileSPD,SparseSYM,SparseSPD,UmfPack")
     ap.add_argument("--modes", default="refactor,factorOnce")
     args = ap.parse_args()

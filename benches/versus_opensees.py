@@ -8,6 +8,7 @@ of each is reported, with the ratio and the load average before and after.
 
     python benches/versus_opensees.py                  # ex2, 30 and 300 spans, 5 rounds
     python benches/versus_opensees.py --cases ex2 --rounds 9
+    python benches/versus_opensees.py --cases 30x10,300x10,300x20 --rounds 3   # N vehicles
 
 Run it with the Python that has openseespy (benches/run_all.sh sets up target/venv-bench);
 `cargo bench --bench step_time --no-run` must have built the bench (this script does it).
@@ -25,6 +26,11 @@ CASES = {
     "ex2": ("ex2", "ex2 (5 s case)", "ex2"),
     "30": ("30-span, 1 veh", "30-span, 1 veh", "30"),
     "300": ("300-span, 1 veh", "300-span, 1 veh", "300"),
+    # N vehicles: the paper's two-axle vehicle (the peer's pair of moving forces), one every
+    # 100 m from x = 50 m; 20 of them are 40 axles.
+    "30x10": ("30-span, 10 veh", "30-span, 10 veh", "30x10"),
+    "300x10": ("300-span, 10 veh", "300-span, 10 veh", "300x10"),
+    "300x20": ("300-span, 20 veh", "300-span, 20 veh", "300x20"),
 }
 
 
