@@ -27,10 +27,17 @@ def _smallest_root(coeffs_high_first, t_max: float) -> float:
     return best
 
 
+def stays_stopped(v: float, a: float, s: float = 0.0) -> bool:
+    """The stop rule (the FMU's own, vbi_physics::kinematics::stays_stopped): a vehicle at
+    speed v with a0 = a + s*t stands still from now when it is at rest and a0 is negative, or
+    zero and not rising."""
+    return v <= 0.0 and (a < 0.0 or (a == 0.0 and s <= 0.0))
+
+
 def stop_time(v: float, a: float, s: float = 0.0, t_max: float = INF) -> float:
     """Time at which the speed reaches 0 (a braking vehicle stops there), else inf."""
     if v <= 0.0:
-        return 0.0 if (a < 0.0 or (a == 0.0 and s <= 0.0)) else INF
+        return 0.0 if stays_stopped(v, a, s) else INF
     if s == 0.0:
         return v / -a if a < 0.0 and v / -a <= t_max else INF
     return _smallest_root([s / 2.0, a, v], t_max)

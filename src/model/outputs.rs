@@ -7,18 +7,9 @@
 //! not have (k > nSpans + 1) and a slot without a vehicle read 0.
 use super::layout::{Binding, Layout, MotionQ, PierQ, SensorQ};
 use super::values::Values;
+use vbi_physics::kinematics::effective_acceleration;
 use vbi_physics::vehicle::ChannelId;
 use vbi_physics::{Kin, Simulation};
-
-/// The effective averaged acceleration for the current input: `a0`, or 0 while the vehicle
-/// stands still with `a0 <= 0` (the contract: the speed never goes negative).
-pub fn effective_acceleration(speed: f64, a0: f64) -> f64 {
-    if speed <= 0.0 && a0 <= 0.0 {
-        0.0
-    } else {
-        a0
-    }
-}
 
 /// What one output row reads, resolved against a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -260,12 +251,5 @@ mod tests {
             let base = sim.pier_base(1).axial;
             assert_eq!(sp.value(at("pier[2].N"), &sim, &sv), Some(base));
         }
-    }
-
-    #[test]
-    fn stopped_vehicle_does_not_accelerate_backwards() {
-        assert_eq!(effective_acceleration(0.0, -5.0), 0.0);
-        assert_eq!(effective_acceleration(0.0, 2.0), 2.0);
-        assert_eq!(effective_acceleration(10.0, -5.0), -5.0);
     }
 }

@@ -162,6 +162,13 @@ pub enum PhysicsError {
         /// Simulation time at which the non-finite value appeared (s).
         time: f64,
     },
+    /// A linear system of the step could not be solved (a zero or non-finite pivot).
+    Singular {
+        /// Which system: the contact system, or the monolithic path's coupled matrix.
+        system: &'static str,
+        /// Simulation time of the step (s).
+        time: f64,
+    },
     /// An input is not a finite number.
     BadInput {
         /// Input name.
@@ -229,6 +236,12 @@ impl fmt::Display for PhysicsError {
                 write!(
                     f,
                     "the solution diverged (a non-finite value, or a displacement above 1e100) at t = {time} s"
+                )
+            }
+            Self::Singular { system, time } => {
+                write!(
+                    f,
+                    "the step to t = {time} s cannot be solved: the {system} is singular (a zero or non-finite pivot; check the contact stiffnesses and the vehicle masses)"
                 )
             }
             Self::BadInput { name, value } => write!(f, "input {name} = {value} is not finite"),

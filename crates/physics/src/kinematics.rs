@@ -16,6 +16,26 @@ pub struct AveragedMotion {
     pub a: f64,
 }
 
+/// The stop rule: whether a vehicle at speed `v` with the input a0(τ) = `a0 + slope·τ`
+/// stands still from now: it is at rest and a0 is negative, or zero and not rising. (A zero
+/// a0 about to rise lets it move off at once.)
+#[inline]
+pub fn stays_stopped(v: f64, a0: f64, slope: f64) -> bool {
+    v <= 0.0 && (a0 < 0.0 || (a0 == 0.0 && slope <= 0.0))
+}
+
+/// The effective averaged acceleration for the input `a0` at speed `v`: `a0`, or 0 while the
+/// vehicle stands still with `a0 ≤ 0` (the speed never goes negative).
+#[inline]
+pub fn effective_acceleration(v: f64, a0: f64) -> f64 {
+    // stays_stopped without a slope: a0 = 0 gives 0 either way.
+    if stays_stopped(v, a0, 0.0) {
+        0.0
+    } else {
+        a0
+    }
+}
+
 impl AveragedMotion {
     /// Advances by `h` with a0(τ) = `a0 + slope·τ` for τ in [0, h], exactly, clamping the
     /// speed at zero.
@@ -28,7 +48,7 @@ impl AveragedMotion {
             }
             let a_now = a0 + slope * tau;
             let rest = h - tau;
-            if self.v <= 0.0 && (a_now < 0.0 || (a_now == 0.0 && slope <= 0.0)) {
+            if stays_stopped(self.v, a_now, slope) {
                 // Stopped: stays until a0 turns positive.
                 self.v = 0.0;
                 let resume = if slope > 0.0 {
@@ -58,12 +78,7 @@ impl AveragedMotion {
                 self.v = 0.0;
             }
         }
-        let a_end = a0 + slope * h;
-        self.a = if self.v <= 0.0 && a_end <= 0.0 {
-            0.0
-        } else {
-            a_end
-        };
+        self.a = effective_acceleration(self.v, a0 + slope * h);
     }
 }
 
@@ -95,6 +110,17 @@ fn first_zero(v: f64, b: f64, c: f64, s_max: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stopped_vehicle_does_not_accelerate_backwards() {
+        assert_eq!(effective_acceleration(0.0, -5.0), 0.0);
+        assert_eq!(effective_acceleration(0.0, 0.0), 0.0);
+        assert_eq!(effective_acceleration(0.0, 2.0), 2.0);
+        assert_eq!(effective_acceleration(10.0, -5.0), -5.0);
+        // At rest with a0 = 0: stopped unless a0 is about to rise.
+        assert!(stays_stopped(0.0, 0.0, 0.0) && stays_stopped(0.0, 0.0, -1.0));
+        assert!(!stays_stopped(0.0, 0.0, 1.0) && !stays_stopped(1e-9, -5.0, 0.0));
+    }
 
     #[test]
     fn constant_acceleration_is_exact() {

@@ -32,6 +32,37 @@ pub struct ContactSpec {
     pub static_force: f64,
     /// The wheel DOF, indexed in the global vehicle DOF vector.
     pub vehicle_dof: usize,
+    /// The same DOF in its own vehicle's DOF vector.
+    pub local_dof: usize,
+}
+
+impl ContactSpec {
+    /// The wheel's position (m) when its vehicle's front axle is at `front_axle`.
+    #[inline]
+    pub fn wheel_x(&self, front_axle: f64) -> f64 {
+        front_axle - self.wheel_offset
+    }
+
+    /// The contact force for the spring's elongation `g` (wheel − road − target): vertically
+    /// the compression `P − k·g` (static load P), longitudinally the force `k·g` of the wheel
+    /// on the road along +X.
+    #[inline]
+    pub fn force(&self, elongation: f64) -> f64 {
+        match self.direction {
+            Direction::Vertical => self.static_force - self.k * elongation,
+            Direction::Longitudinal => self.k * elongation,
+        }
+    }
+
+    /// The load of the contact force `force` on the road along this contact's shape row: the
+    /// compression pushes the deck down (`−R`), the longitudinal force drags it along (`+Rx`).
+    #[inline]
+    pub fn road_load(&self, force: f64) -> f64 {
+        match self.direction {
+            Direction::Vertical => -force,
+            Direction::Longitudinal => force,
+        }
+    }
 }
 
 /// The shape row of a contact on the deck: up to four bridge DOFs and their weights.

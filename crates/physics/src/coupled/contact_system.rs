@@ -35,11 +35,7 @@ pub struct ContactCoupling {
 
 impl ContactCoupling {
     /// H from the vehicles' inverse effective matrices.
-    pub fn new(
-        contacts: &[ContactSpec],
-        vehicle_inverse: &[DMatrix<f64>],
-        vehicle_offset: &[usize],
-    ) -> ContactCoupling {
+    pub fn new(contacts: &[ContactSpec], vehicle_inverse: &[DMatrix<f64>]) -> ContactCoupling {
         let mut coupling = ContactCoupling {
             row_start: vec![0],
             columns: Vec::new(),
@@ -49,8 +45,7 @@ impl ContactCoupling {
             for (d, cd) in contacts.iter().enumerate() {
                 let mut value = if c == d { cc.k } else { 0.0 };
                 if cc.vehicle == cd.vehicle {
-                    let o = vehicle_offset[cc.vehicle];
-                    let g = vehicle_inverse[cc.vehicle][(cc.vehicle_dof - o, cd.vehicle_dof - o)];
+                    let g = vehicle_inverse[cc.vehicle][(cc.local_dof, cd.local_dof)];
                     value -= cc.k * g * cd.k;
                 }
                 if value != 0.0 {
@@ -413,8 +408,8 @@ mod tests {
     /// Contacts of `cars` (contacts per car) on one vehicle each listed in `vehicles`, with
     /// per-car inverse effective matrices `G = (I + coupling·offdiagonal)/(2k)` (exact zeros
     /// between cars).
-    fn vehicles(cars: &[&[usize]], k: f64) -> (Vec<ContactSpec>, Vec<DMatrix<f64>>, Vec<usize>) {
-        let (mut specs, mut inverses, mut offsets) = (Vec::new(), Vec::new(), Vec::new());
+    fn vehicles(cars: &[&[usize]], k: f64) -> (Vec<ContactSpec>, Vec<DMatrix<f64>>) {
+        let (mut specs, mut inverses) = (Vec::new(), Vec::new());
         let mut dof = 0;
         for (v, train) in cars.iter().enumerate() {
             let n: usize = train.iter().sum();
@@ -429,7 +424,6 @@ mod tests {
                 }
                 start += len;
             }
-            offsets.push(dof);
             for i in 0..n {
                 specs.push(ContactSpec {
                     vehicle: v,
@@ -438,12 +432,13 @@ mod tests {
                     k,
                     static_force: 0.0,
                     vehicle_dof: dof + i,
+                    local_dof: i,
                 });
             }
             dof += n;
             inverses.push(g);
         }
-        (specs, inverses, offsets)
+        (specs, inverses)
     }
 
     /// The dense solve this replaces, as the low-rank path formed and solved it before (F for
@@ -509,9 +504,9 @@ mod tests {
                 cache.ensure(dof, &mut factor);
             }
         }
-        let (specs, inverses, offsets) = vehicles(cars, 10.0);
+        let (specs, inverses) = vehicles(cars, 10.0);
         assert_eq!(specs.len(), shapes.len());
-        let coupling = ContactCoupling::new(&specs, &inverses, &offsets);
+        let coupling = ContactCoupling::new(&specs, &inverses);
         let x0: Vec<f64> = (0..n).map(|i| (0.05 * i as f64).sin()).collect();
         let b: Vec<f64> = (0..shapes.len()).map(|c| 0.1 * c as f64 - 0.3).collect();
         let (y_dense, h_dense) = dense_solve(&shapes, &coupling, &cache, &x0, &b);

@@ -11,7 +11,7 @@
 //!   same holds for the wheel when its spring force jumps (literal switching).
 use nalgebra::DMatrix;
 
-use super::contact::shape_at;
+use super::contact::{shape_at, ContactSpec};
 use super::{Simulation, VehicleBlock};
 use crate::assembly::BridgeMatrices;
 use crate::error::PhysicsError;
@@ -51,75 +51,17 @@ impl Simulation {
     /// Locates every wheel at the end of the substep (the start positions are in
     /// `work.positions`), handles deck-end crossings and sets the contact shapes and targets.
     pub(super) fn update_contacts(&mut self) {
-        let deck_length = self.model.mesh.deck_length();
         let mut crossed = false;
-        for (c, spec) in self.model.contacts.iter().enumerate() {
-            let block = &self.model.vehicles[spec.vehicle];
-            let x_start = self.work.positions[c];
-            let x = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+        for c in 0..self.model.contacts.len() {
+            let spec = self.model.contacts[c];
+            let x = spec.wheel_x(self.state.vehicles[spec.vehicle].motion.x);
             let shape = shape_at(&self.model.mesh, x, spec.direction);
-            let on_deck = shape.is_some();
-            let contact = &mut self.state.contacts[c];
-            if on_deck != contact.on_deck {
-                let end = if x < 0.5 * deck_length {
-                    0.0
-                } else {
-                    deck_length
-                };
-                let end_shape = shape_at(&self.model.mesh, end, spec.direction).unwrap_or_default();
-                let deck = self.model.road_under(&end_shape, &self.state.bridge.d);
-                // Road displacement under the wheel before and after, and the spring
-                // elongation before, all at the substep start.
-                let (road_before, road_after) = if on_deck { (0.0, deck) } else { (deck, 0.0) };
-                let roughness = match spec.direction {
-                    Direction::Vertical => self.model.config.roughness.elevation(end),
-                    Direction::Longitudinal => 0.0,
-                };
-                let wheel =
-                    self.state.vehicles[spec.vehicle].dofs.d[spec.vehicle_dof - block.offset];
-                let g_before = wheel - road_before - contact.offset - roughness;
-                if self.model.config.contact_continuous {
-                    contact.offset += road_before - road_after;
-                }
-                let g_after = wheel - road_after - contact.offset - roughness;
-                contact.on_deck = on_deck;
-                // The fraction of the substep at which the wheel crossed.
-                let theta = if x != x_start {
-                    ((end - x_start) / (x - x_start)).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let weight = 1.0 - 2.0 * theta;
-                // Force on the deck end: k·g − P along the end's shape row, on or off.
-                let force_on_road = |g: f64| spec.k * g - spec.static_force;
-                let delta_deck = if on_deck {
-                    force_on_road(g_after)
-                } else {
-                    -force_on_road(g_before)
-                };
-                end_shape.scatter(weight * delta_deck, &mut self.work.crossing_force);
+            if shape.is_some() != self.state.contacts[c].on_deck {
+                self.cross_deck_end(c, &spec, x, shape.is_some());
                 crossed = true;
-                // The wheel's own force −k·g (+P) jumps only with literal switching. A
-                // vehicle with massless points has no inverse mass: a massless wheel has no
-                // acceleration of its own to correct, and the jump reaches the masses through
-                // the suspension within the substep (the O(dt) impulse error of the plain
-                // trapezoidal rule, for that crossing only).
-                let delta_wheel = -spec.k * (g_after - g_before);
-                if let (true, Some(inv)) = (delta_wheel != 0.0, &self.masses.vehicles[spec.vehicle])
-                {
-                    let col = spec.vehicle_dof - block.offset;
-                    let dofs = &mut self.state.vehicles[spec.vehicle].dofs;
-                    for (i, a) in dofs.a.iter_mut().enumerate() {
-                        *a += inv[(i, col)] * weight * delta_wheel;
-                    }
-                }
             }
             self.work.shapes[c] = shape.unwrap_or_default();
-            self.work.targets[c] = contact.offset
-                + match spec.direction {
-                    Direction::Vertical => self.model.config.roughness.elevation(x),
-                    Direction::Longitudinal => 0.0,
-                };
+            self.work.targets[c] = self.state.contacts[c].offset + self.roughness(&spec, x);
         }
         if crossed {
             self.model.add_mass_solve(
@@ -128,6 +70,70 @@ impl Simulation {
                 &mut self.state.bridge.a,
             );
             self.work.crossing_force.iter_mut().for_each(|f| *f = 0.0);
+        }
+    }
+
+    /// The road's own profile under contact `spec` at `x`: the roughness elevation for a
+    /// vertical contact, nothing longitudinally.
+    fn roughness(&self, spec: &ContactSpec, x: f64) -> f64 {
+        match spec.direction {
+            Direction::Vertical => self.model.config.roughness.elevation(x),
+            Direction::Longitudinal => 0.0,
+        }
+    }
+
+    /// Contact `c`'s wheel has crossed a deck end within the substep, from `work.positions[c]`
+    /// to `x`, and is now `on_deck` or off it: moves the spring's offset (continuous contact),
+    /// and raises the start accelerations of the deck end (into `work.crossing_force`, solved
+    /// by the caller) and of the wheel so that the trapezoidal rule gives the force's step its
+    /// exact impulse.
+    fn cross_deck_end(&mut self, c: usize, spec: &ContactSpec, x: f64, on_deck: bool) {
+        let deck_length = self.model.mesh.deck_length();
+        let x_start = self.work.positions[c];
+        let end = if x < 0.5 * deck_length {
+            0.0
+        } else {
+            deck_length
+        };
+        let end_shape = shape_at(&self.model.mesh, end, spec.direction).unwrap_or_default();
+        let deck = self.model.road_under(&end_shape, &self.state.bridge.d);
+        // Road displacement under the wheel before and after, and the spring elongation
+        // before, all at the substep start.
+        let (road_before, road_after) = if on_deck { (0.0, deck) } else { (deck, 0.0) };
+        let roughness = self.roughness(spec, end);
+        let wheel = self.state.vehicles[spec.vehicle].dofs.d[spec.local_dof];
+        let contact = &mut self.state.contacts[c];
+        let g_before = wheel - road_before - contact.offset - roughness;
+        if self.model.config.contact_continuous {
+            contact.offset += road_before - road_after;
+        }
+        let g_after = wheel - road_after - contact.offset - roughness;
+        contact.on_deck = on_deck;
+        // The fraction of the substep at which the wheel crossed.
+        let theta = if x != x_start {
+            ((end - x_start) / (x - x_start)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let weight = 1.0 - 2.0 * theta;
+        // The load on the deck end along its shape row steps on or off.
+        let delta_deck = if on_deck {
+            spec.road_load(spec.force(g_after))
+        } else {
+            -spec.road_load(spec.force(g_before))
+        };
+        end_shape.scatter(weight * delta_deck, &mut self.work.crossing_force);
+        // The wheel's own force −k·g (+P) jumps only with literal switching. A vehicle with
+        // massless points has no inverse mass: a massless wheel has no acceleration of its own
+        // to correct, and the jump reaches the masses through the suspension within the
+        // substep (the O(dt) impulse error of the plain trapezoidal rule, for that crossing
+        // only).
+        let delta_wheel = -spec.k * (g_after - g_before);
+        if let (true, Some(inv)) = (delta_wheel != 0.0, &self.masses.vehicles[spec.vehicle]) {
+            let dofs = &mut self.state.vehicles[spec.vehicle].dofs;
+            for (i, a) in dofs.a.iter_mut().enumerate() {
+                *a += inv[(i, spec.local_dof)] * weight * delta_wheel;
+            }
         }
     }
 }

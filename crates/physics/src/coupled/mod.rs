@@ -30,12 +30,12 @@ use super::assembly::BridgeMatrices;
 use super::config::{BridgeModel, SimulationConfig};
 use super::damping::{natural_frequencies, Rayleigh};
 use super::error::PhysicsError;
-use super::kinematics::AveragedMotion;
+use super::kinematics::{effective_acceleration, AveragedMotion};
 use super::mesh::Mesh;
 use super::modal::ModalBasis;
 use super::state::{ContactState, Dofs, State, VehicleState};
 use super::vehicle::{Direction, VehicleModel};
-use operator::StepOperator;
+use operator::{StepFailure, StepOperator};
 
 /// The averaged acceleration input of one vehicle over a step: `a0(τ) = a0 + slope·τ` for τ
 /// from the start of the step.
@@ -239,6 +239,7 @@ impl Simulation {
                         k,
                         static_force: p,
                         vehicle_dof: offset + dof,
+                        local_dof: dof,
                     });
                 }
             }
@@ -304,7 +305,7 @@ impl Simulation {
             contacts: contacts
                 .iter()
                 .map(|c| {
-                    let x = config.vehicles[c.vehicle].x0 - c.wheel_offset;
+                    let x = c.wheel_x(config.vehicles[c.vehicle].x0);
                     ContactState {
                         on_deck: mesh.locate_on_deck(x).is_some(),
                         offset: 0.0,
@@ -509,7 +510,7 @@ impl Simulation {
         inputs: &[AccelerationInput],
     ) -> Result<(), PhysicsError> {
         for (c, spec) in self.model.contacts.iter().enumerate() {
-            self.work.positions[c] = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+            self.work.positions[c] = spec.wheel_x(self.state.vehicles[spec.vehicle].motion.x);
         }
         for ((v, block), input) in self
             .state
@@ -523,9 +524,7 @@ impl Simulation {
             // accelerations stay continuous, so the relative longitudinal ones jump by −Δa0
             // (M⁻¹·ΔF = −1_x·Δa0 for any mass matrix). Without this, Newmark would start the
             // step from accelerations in equilibrium with the old a0: a first-order error.
-            let stopped = v.motion.v <= 0.0 && (a0 < 0.0 || (a0 == 0.0 && input.slope <= 0.0));
-            let a_start = if stopped { 0.0 } else { a0 };
-            let jump = a_start - v.motion.a;
+            let jump = effective_acceleration(v.motion.v, a0) - v.motion.a;
             if jump != 0.0 {
                 for (a, r) in v.dofs.a.iter_mut().zip(&block.model.longitudinal) {
                     *a -= r * jump;
@@ -550,7 +549,10 @@ impl Simulation {
                 &mut self.work,
                 &mut self.counters,
             )
-            .map_err(|_| PhysicsError::NonFinite { time })?;
+            .map_err(|failure| match failure {
+                StepFailure::Singular(system) => PhysicsError::Singular { system, time },
+                StepFailure::NonFinite => PhysicsError::NonFinite { time },
+            })?;
         self.state.steps += 1;
         self.counters.steps += 1;
         for ((i, e), c) in self
@@ -628,7 +630,7 @@ fn initial_bridge_acceleration(
 ) -> Vec<f64> {
     let mut force = vec![0.0; model.mesh.n_free];
     for spec in &model.contacts {
-        let x = initial.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+        let x = spec.wheel_x(initial.vehicles[spec.vehicle].motion.x);
         if let Some(shape) = shape_at(&model.mesh, x, spec.direction) {
             shape.scatter(-spec.static_force, &mut force);
         }

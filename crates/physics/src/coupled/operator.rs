@@ -17,14 +17,18 @@ use crate::damping::Rayleigh;
 use crate::newmark::NewmarkCoefficients;
 use crate::sparse::Cholesky;
 use crate::state::{Dofs, State};
-use crate::vehicle::Direction;
 
 /// Cached columns of `A_b⁻¹` per wheel (see [`ColumnCache`]).
 const COLUMNS_PER_WHEEL: usize = 24;
 
-/// A singular or non-finite linear system in a step.
+/// Why a step could not be solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SingularStep;
+pub enum StepFailure {
+    /// The named linear system has a zero or non-finite pivot.
+    Singular(&'static str),
+    /// The solution is not finite, or a displacement exceeds [`MAX_DISPLACEMENT`].
+    NonFinite,
+}
 
 /// Everything that is constant for one step length.
 #[derive(Debug)]
@@ -129,8 +133,7 @@ impl StepOperator {
                         )
                     })
                     .collect::<Result<Vec<_>, _>>()?;
-                let offsets: Vec<usize> = vehicles.iter().map(|v| v.offset).collect();
-                let coupling = ContactCoupling::new(contacts, &vehicle_inverse, &offsets);
+                let coupling = ContactCoupling::new(contacts, &vehicle_inverse);
                 let bridge = match &model.modal {
                     Some(basis) => BridgePart::Modal(Box::new(ModalStep::new(
                         basis,
@@ -199,7 +202,7 @@ impl StepOperator {
         state: &mut State,
         work: &mut Workspace,
         counters: &mut Counters,
-    ) -> Result<(), SingularStep> {
+    ) -> Result<(), StepFailure> {
         let Model {
             bridge,
             rayleigh,
@@ -229,7 +232,7 @@ impl StepOperator {
                 // side.
                 BridgePart::Nodal(nodal) if matches!(nodal.factor, BridgeFactor::Dense(..)) => {
                     let BridgeFactor::Dense(inverse, _) = &nodal.factor else {
-                        return Err(SingularStep);
+                        return Err(StepFailure::Singular("dense bridge"));
                     };
                     bridge_predictors(&co, rayleigh, &state.bridge, work);
                     inverse.free_response(
@@ -242,7 +245,7 @@ impl StepOperator {
                 BridgePart::Nodal(_) => bridge_rhs(&co, bridge, rayleigh, &state.bridge, work),
                 BridgePart::Modal(step) => {
                     let Some(basis) = modal else {
-                        return Err(SingularStep);
+                        return Err(StepFailure::Singular("modal bridge"));
                     };
                     bridge_predictors(&co, rayleigh, &state.bridge, work);
                     step.free_response(
@@ -337,13 +340,13 @@ impl StepOperator {
                     }
                 };
                 if !solved {
-                    return Err(SingularStep);
+                    return Err(StepFailure::Singular("contact system"));
                 }
                 // x_v = z + A_v⁻¹ E K y.
                 for (c, spec) in contacts.iter().enumerate() {
                     let v = &vehicles[spec.vehicle];
                     let inv = &vehicle_inverse[spec.vehicle];
-                    let col = spec.vehicle_dof - v.offset;
+                    let col = spec.local_dof;
                     let s = spec.k * y[c];
                     if s == 0.0 {
                         continue; // off the deck: adds exact zeros
@@ -373,8 +376,7 @@ impl StepOperator {
         }
         // Contact forces from the new displacements.
         for (c, spec) in contacts.iter().enumerate() {
-            let v = &vehicles[spec.vehicle];
-            let wheel = state.vehicles[spec.vehicle].dofs.d[spec.vehicle_dof - v.offset];
+            let wheel = state.vehicles[spec.vehicle].dofs.d[spec.local_dof];
             let road = match &self.path {
                 PathData::LowRank(data) => match &data.bridge {
                     BridgePart::Modal(step) => step.road(c, &state.bridge.d),
@@ -382,14 +384,10 @@ impl StepOperator {
                 },
                 PathData::Monolithic { .. } => work.shapes[c].apply(&state.bridge.d),
             };
-            let elongation = wheel - road - work.targets[c];
-            state.contacts[c].force = match spec.direction {
-                Direction::Vertical => spec.static_force - spec.k * elongation,
-                Direction::Longitudinal => spec.k * elongation,
-            };
+            state.contacts[c].force = spec.force(wheel - road - work.targets[c]);
         }
         if !sum.is_finite() {
-            return Err(SingularStep);
+            return Err(StepFailure::NonFinite);
         }
         Ok(())
     }
@@ -601,7 +599,7 @@ fn monolithic_solve(
     vehicles: &[VehicleBlock],
     contacts: &[ContactSpec],
     work: &mut Workspace,
-) -> Result<(), SingularStep> {
+) -> Result<(), StepFailure> {
     let n_b = work.rhs_bridge.len();
     let n = n_b + work.rhs_vehicle.len();
     let mut entries = bridge_lower.to_vec();
@@ -623,7 +621,8 @@ fn monolithic_solve(
             }
         }
     }
-    let mut factor = Cholesky::new(n, &entries, "coupled effective").map_err(|_| SingularStep)?;
+    let mut factor = Cholesky::new(n, &entries, "coupled effective")
+        .map_err(|_| StepFailure::Singular("coupled effective matrix"))?;
     let mut x: Vec<f64> = work
         .rhs_bridge
         .iter()

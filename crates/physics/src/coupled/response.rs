@@ -7,7 +7,7 @@ use crate::element::wheel::{hermite, hermite_second_derivative, linear};
 use crate::mesh::{THETA, U, W};
 use crate::modal::ModalBasis;
 use crate::outputs::{DeckResponse, Kin, PierBaseForces};
-use crate::vehicle::{Direction, VehicleView};
+use crate::vehicle::VehicleView;
 use nalgebra::SVector;
 use std::collections::HashMap;
 
@@ -121,13 +121,9 @@ impl Simulation {
             .iter()
             .zip(&self.state.contacts)
             .filter_map(|(spec, contact)| {
-                let x = self.state.vehicles[spec.vehicle].motion.x - spec.wheel_offset;
+                let x = spec.wheel_x(self.state.vehicles[spec.vehicle].motion.x);
                 let shape = shape_at(&self.model.mesh, x, spec.direction)?;
-                let force = match spec.direction {
-                    Direction::Vertical => -contact.force,
-                    Direction::Longitudinal => contact.force,
-                };
-                Some((shape, force))
+                Some((shape, spec.road_load(contact.force)))
             })
             .collect()
     }
