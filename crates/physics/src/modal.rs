@@ -18,7 +18,7 @@
 //! ([`ModalBasis::static_response`] less [`ModalBasis::static_modal_response`]).
 //! The rows of K⁻¹ are solved with a factor of K as the outputs first ask for them.
 //! docs/model.md gives the accuracy against the number of modes.
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 use std::sync::Mutex;
 
 use super::assembly::BridgeMatrices;
@@ -44,7 +44,8 @@ pub struct ModalBasis {
 /// A factor of the bridge's stiffness and the rows of its inverse solved so far.
 struct Flexibility {
     stiffness: Cholesky,
-    rows: HashMap<usize, Vec<f64>>,
+    /// By DOF (a B-tree: no thread-local hasher seed, see `coupled::response::Readout`).
+    rows: BTreeMap<usize, Vec<f64>>,
 }
 
 impl std::fmt::Debug for Flexibility {
@@ -122,7 +123,7 @@ impl ModalBasis {
             shapes,
             flexibility: Mutex::new(Flexibility {
                 stiffness,
-                rows: HashMap::new(),
+                rows: BTreeMap::new(),
             }),
         })
     }

@@ -9,7 +9,7 @@ use crate::modal::ModalBasis;
 use crate::outputs::{DeckResponse, Kin, PierBaseForces};
 use crate::vehicle::VehicleView;
 use nalgebra::SVector;
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 impl Simulation {
     /// The response of vehicle `k` (panics if `k` is out of range): a view that reads the
@@ -161,7 +161,10 @@ impl Simulation {
 pub(super) struct Readout {
     loads: Option<Vec<(ContactShape, f64)>>,
     modal: Option<Vec<[f64; 4]>>,
-    values: HashMap<usize, Kin>,
+    // A B-tree, not a HashMap: std's HashMap seeds its hasher from a thread-local, which
+    // in a dlopen'ed library is a dynamic TLS block that outlives the instance
+    // (scripts/leak_check.sh counts it).
+    values: BTreeMap<usize, Kin>,
 }
 
 impl Readout {
