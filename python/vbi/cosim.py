@@ -21,7 +21,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from .extras import require
-from .fmu import Model, Slave
+from .fmu import LOADING, Model, Slave
 
 HERE = Path(__file__).resolve().parent
 CONTROLLER_SRC = HERE / "brake_controller_fmu.py"
@@ -50,9 +50,10 @@ class Controller:
         self.md = read_model_description(str(fmu), validate=False)
         self.dir = extract(str(fmu))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName="controller")
+        with LOADING:  # FMU2Slave changes the working directory (vbi.fmu)
+            self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                                 modelIdentifier=self.md.coSimulation.modelIdentifier,
+                                 instanceName="controller")
         self.fmu.instantiate()
         for k, v in params.items():
             self.fmu.setReal([self.vr[k]], [float(v)])

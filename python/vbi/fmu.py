@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import shutil
 import tempfile
+import threading
 from ctypes import byref
 from pathlib import Path
 
@@ -28,6 +29,11 @@ from fmpy.logging import addLoggerProxy
 from .errors import UserError, did_you_mean, integer, number
 
 STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+# FMU2Slave loads the library from inside its binaries folder: it changes the process's
+# working directory there and back. Two threads doing so at once (a dask worker with several
+# threads) can leave the process inside an FMU's folder, which close_models then removes.
+LOADING = threading.Lock()
 
 
 class FMUError(FMICallException):
@@ -143,9 +149,10 @@ class Slave:
         addLoggerProxy(byref(cb))
         self._callbacks = cb  # the ctypes callbacks must live as long as the instance
         self._logger = logger
-        self.fmu = FMU2Slave(guid=model.md.guid, unzipDirectory=model.unzipdir,
-                             modelIdentifier=model.md.coSimulation.modelIdentifier,
-                             instanceName=name)
+        with LOADING:
+            self.fmu = FMU2Slave(guid=model.md.guid, unzipDirectory=model.unzipdir,
+                                 modelIdentifier=model.md.coSimulation.modelIdentifier,
+                                 instanceName=name)
         self.fmu.instantiate(callbacks=cb, loggingOn=False)
         self.t = 0.0
         self._initialized = False

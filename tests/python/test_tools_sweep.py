@@ -148,6 +148,42 @@ def test_dask_equals_serial(fmu_bytes):
     assert serial[0]["w1"] != serial[1]["w1"]
 
 
+def test_threads_that_load_the_fmu_leave_the_working_directory_alone(model):
+    """fmpy loads the library from inside the FMU's binaries folder, changing the process's
+    working directory and back; two threads at once (a dask worker's) could leave it there,
+    and the next sweep's first run failed in os.getcwd() once close_models removed the
+    folder (seen in CI). vbi.fmu serializes the loading."""
+    import os
+    import sys
+    import threading
+
+    from vbi.fmu import LOADING, Slave
+
+    cwd = os.getcwd()
+    left_in = []
+
+    def load_and_free():
+        for _ in range(25):
+            with Slave(model, "thread"):
+                pass
+        # while another thread loads, the directory is its binaries folder for a moment; a
+        # thread that has finished must not have left it anywhere but where it found it
+        with LOADING:
+            left_in.append(os.getcwd())
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # switch threads often, as a busy worker does
+    try:
+        threads = [threading.Thread(target=load_and_free) for _ in range(4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert left_in == [cwd] * 4 and os.getcwd() == cwd
+
+
 @pytest.mark.parametrize("point, message", [
     ({"v0": 0.0, "decel": 4.0, "x_brake": 0.0}, "--v0 0: the speed must be > 0"),
     ({"v0": 20.0, "decel": 0.0, "x_brake": 0.0}, "--decel 0: the deceleration must be > 0"),
