@@ -62,8 +62,8 @@ pub fn natural_frequencies(
 const DENSE_MODES_UP_TO: usize = 600;
 
 /// The most work (in units of `n³` for the dense solve, `n·p²` per iteration for the subspace
-/// iteration) that [`lowest_modes`] takes on: about 45 s and 1.1 GB on the machine of
-/// docs/performance.md (600 modes of a 300-span viaduct). Beyond it the request is refused
+/// iteration) that [`lowest_modes`] takes on: 54–86 s and 1.2 GB on the machine of
+/// docs/performance.md (601 modes of a 300-span viaduct). Beyond it the request is refused
 /// rather than stalling an importer's initialization for minutes.
 pub const MODES_WORK_LIMIT: f64 = 3e10;
 

@@ -130,16 +130,6 @@ impl Model {
             .map_or(self.mesh.n_free, ModalBasis::modes)
     }
 
-    /// Finite-element DOF `dof`'s value for the bridge coordinates `q` (displacements,
-    /// velocities or accelerations).
-    #[inline]
-    pub fn dof_value(&self, dof: usize, q: &[f64]) -> f64 {
-        match &self.modal {
-            Some(basis) => basis.value(dof, q),
-            None => q[dof],
-        }
-    }
-
     /// The road displacement `N·u` under a contact's shape for the bridge coordinates `q`.
     pub fn road_under(&self, shape: &ContactShape, q: &[f64]) -> f64 {
         match &self.modal {
