@@ -15,13 +15,17 @@
 //! - [`channels`]: the columns of a core run, the FMU's own outputs (the variable table read
 //!   through `vehicle_bridge::model::outputs`);
 //! - [`study`]: running a case with both schemes and comparing them channel by channel;
+//! - [`accuracy`]: a case's error per step against the same model at a converged step, with
+//!   one cause of error removed at a time (`docs/validation.md`, section 5a);
 //! - [`traffic`]: the traffic studies (a braking train, a convoy against one vehicle);
-//! - the binaries `validation_study` (docs/validation.md), `vbi_run` (a case to CSV),
+//! - the binaries `validation_study` (docs/validation.md), `accuracy_study` (its section 5a),
+//!   `vbi_run` (a case to CSV),
 //!   `rail_car_bump` (a rail car over a bump to CSV, for tests/python/test_rail_car_bump.py)
 //!   and `traffic_study` (docs/traffic.md).
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod accuracy;
 pub mod cases;
 pub mod channels;
 pub mod scenario;

@@ -144,12 +144,14 @@ impl Sampler {
     }
 }
 
-/// Steps a model through `case` with step `dt` (a divisor of [`SAMPLE`]), sampling every
-/// [`SAMPLE`]: `step(model, t, dt, a0)` advances it from t, `row(model)` reads its channels.
+/// Steps a model through `case` with step `dt` (a divisor of [`SAMPLE`]) and a0 from `a0(t)`,
+/// sampling every [`SAMPLE`]: `step(model, dt, a0)` advances it by dt, `row(model)` reads its
+/// channels.
 fn sampled_run<M>(
     case: PaperCase,
     dt: f64,
     model: &mut M,
+    a0: impl Fn(f64) -> f64,
     mut step: impl FnMut(&mut M, f64, f64) -> Result<(), PhysicsError>,
     row: impl Fn(&M) -> Vec<f64>,
 ) -> Result<Series, PhysicsError> {
@@ -164,7 +166,7 @@ fn sampled_run<M>(
     for i in 0..n {
         for j in 0..per_sample {
             let t = i as f64 * SAMPLE + j as f64 * dt;
-            step(model, dt, case.acceleration_at(t))?;
+            step(model, dt, a0(t))?;
             sampler.add(&row(model));
         }
         let values = sampler.finish(row(model));
@@ -176,8 +178,25 @@ fn sampled_run<M>(
 /// Runs the FE scheme on `case` with `elements_per_span` and step `dt` (a divisor of
 /// [`SAMPLE`]), sampled every [`SAMPLE`].
 pub fn run_fe(case: PaperCase, elements_per_span: usize, dt: f64) -> Result<Series, PhysicsError> {
+    run_fe_with(
+        case,
+        dt,
+        |config| config.bridge.elements_per_span = elements_per_span,
+        |t| case.acceleration_at(t),
+    )
+}
+
+/// Runs the FE scheme on `case` with step `dt` (a divisor of [`SAMPLE`]) after `adjust` has
+/// changed its configuration, with a0 from `a0(t)` (for studies that remove one cause of error
+/// at a time), sampled every [`SAMPLE`].
+pub fn run_fe_with(
+    case: PaperCase,
+    dt: f64,
+    adjust: impl FnOnce(&mut SimulationConfig),
+    a0: impl Fn(f64) -> f64,
+) -> Result<Series, PhysicsError> {
     let mut config: SimulationConfig = case.config();
-    config.bridge.elements_per_span = elements_per_span;
+    adjust(&mut config);
     config.dt = dt;
     let mut sim = Simulation::new(config)?;
     let sensors = case.sensors();
@@ -185,6 +204,7 @@ pub fn run_fe(case: PaperCase, elements_per_span: usize, dt: f64) -> Result<Seri
         case,
         dt,
         &mut sim,
+        a0,
         |sim, dt, a0| sim.step(dt, &[AccelerationInput::held(a0)]),
         |sim| sample(|x| sim.deck(x), &sim.vehicle(0).two_axle(), &sensors),
     )
@@ -215,6 +235,7 @@ pub fn run_semi(
         case,
         dt,
         &mut semi,
+        |t| case.acceleration_at(t),
         |semi, _, a0| semi.step(a0).map(|_| ()),
         |semi| sample(|x| semi.deck(x), &semi.vehicle(), &sensors),
     )
@@ -236,6 +257,41 @@ pub fn moving_average(values: &[f64], dt: f64, window: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Writes the sampled channels of a run as CSV: time, then one column per channel of
+/// [`channels`].
+pub fn write_series(path: &str, case: PaperCase, s: &Series) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    let mut text = String::from("time");
+    for c in channels(case) {
+        text.push(',');
+        text.push_str(&c.name);
+    }
+    text.push('\n');
+    for (i, t) in s.times.iter().enumerate() {
+        let _ = write!(text, "{t:.6}");
+        for col in &s.values {
+            let _ = write!(text, ",{:.10e}", col[i]);
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text)
+}
+
+/// The largest |a − b| over the samples, relative to b's peak magnitude (absolute when b is
+/// zero throughout).
+pub fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    let peak = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let diff = a
+        .iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+    if peak > 0.0 {
+        diff / peak
+    } else {
+        diff
+    }
+}
+
 /// Per channel: the largest difference between `run` and `reference`, relative to the
 /// reference channel's peak magnitude.
 pub fn relative_differences(
@@ -255,12 +311,7 @@ pub fn relative_differences(
             } else {
                 (run.values[c].clone(), reference.values[c].clone())
             };
-            let peak = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            let diff = a
-                .iter()
-                .zip(&b)
-                .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-            (channel, if peak > 0.0 { diff / peak } else { diff })
+            (channel, relative_difference(&a, &b))
         })
         .collect()
 }

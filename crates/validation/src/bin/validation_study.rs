@@ -12,24 +12,7 @@
 use std::fmt::Write as _;
 
 use vbi_validation::cases::PaperCase;
-use vbi_validation::study::{channels, relative_differences, run_fe, run_semi, Series};
-
-fn write_series(path: &str, case: PaperCase, s: &Series) -> std::io::Result<()> {
-    let mut text = String::from("time");
-    for c in channels(case) {
-        text.push(',');
-        text.push_str(&c.name);
-    }
-    text.push('\n');
-    for (i, t) in s.times.iter().enumerate() {
-        let _ = write!(text, "{t:.6}");
-        for col in &s.values {
-            let _ = write!(text, ",{:.10e}", col[i]);
-        }
-        text.push('\n');
-    }
-    std::fs::write(path, text)
-}
+use vbi_validation::study::{relative_differences, run_fe, run_semi, write_series, Series};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
