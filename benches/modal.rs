@@ -18,12 +18,15 @@
 //! eigensolve included), the time per step to read what the default FMU reads (deck w at
 //! the three midspans and the first four piers' base shear, the modal bridge's static
 //! correction included; after the first step, whose reads solve the rows of K⁻¹ that the
-//! correction needs, timed on its own) and the best per-step time of alternated runs, finite-element and modal, in the same process.
+//! correction needs, timed on its own) and the best per-step time of alternated runs,
+//! finite-element, modal and modal with its resolved modes stepped exactly
+//! (`solver.modalIntegration = "exact"`), in the same process.
 use std::time::Instant;
 
 use vbi_physics::damping::{modes_work, MODES_WORK_LIMIT};
 use vbi_physics::{
-    AccelerationInput, BridgeConfig, BridgeModel, ModeSelection, Simulation, SimulationConfig,
+    AccelerationInput, BridgeConfig, BridgeModel, ModeIntegration, ModeSelection, Simulation,
+    SimulationConfig,
 };
 
 /// One case: the bridge, the vehicle's start, the braking, the run length and the modes.
@@ -205,8 +208,8 @@ fn main() {
             "{} ({dofs} DOFs, {} steps): finite-element build {:.3} s",
             case.name, case.steps, build
         );
-        println!("| modes | f_max (Hz) | build s | deck w | deck w, 20 ms | pier shear | pier shear, 20 ms | µs/step | FE µs/step | FE/modal | reads µs (FE {fe_reads:.2}) | first read s |");
-        println!("|------:|-----------:|--------:|-------:|--------------:|-----------:|------------------:|--------:|-----------:|---------:|---------:|-------------:|");
+        println!("| modes | f_max (Hz) | build s | deck w | deck w, 20 ms | pier shear | pier shear, 20 ms | µs/step | exact µs/step | FE µs/step | FE/modal | reads µs (FE {fe_reads:.2}) | first read s |");
+        println!("|------:|-----------:|--------:|-------:|--------------:|-----------:|------------------:|--------:|--------------:|-----------:|---------:|---------:|-------------:|");
         for &modes in &case.modes {
             let modes = if modes == usize::MAX {
                 (1..=dofs)
@@ -235,14 +238,20 @@ fn main() {
             let f_max = modal_sim.modal().map_or(0.0, |b| {
                 b.omega[b.modes() - 1] / (2.0 * std::f64::consts::PI)
             });
-            let (mut fe, mut modal) = (f64::MAX, f64::MAX);
+            let mut exact_sim = Simulation::new(SimulationConfig {
+                mode_integration: ModeIntegration::Exact,
+                ..config.clone()
+            })
+            .expect("the modal case builds");
+            let (mut fe, mut modal, mut exact) = (f64::MAX, f64::MAX, f64::MAX);
             for _ in 0..rounds {
                 fe = fe.min(step_time(&mut fe_sim, case.steps));
                 modal = modal.min(step_time(&mut modal_sim, case.steps));
+                exact = exact.min(step_time(&mut exact_sim, case.steps));
             }
             let percent = |a: &[Vec<f64>], b: &[Vec<f64>]| 100.0 * error(a, b);
             println!(
-                "| {modes:>5} | {f_max:>10.1} | {build_m:>7.3} | {:>5.2} % | {:>11.3} % | {:>8.1} % | {:>15.2} % | {modal:>7.2} | {fe:>10.2} | {:>7.1}× | {reads:>8.2} | {first_read:>12.3} |",
+                "| {modes:>5} | {f_max:>10.1} | {build_m:>7.3} | {:>5.2} % | {:>11.3} % | {:>8.1} % | {:>15.2} % | {modal:>7.2} | {exact:>13.2} | {fe:>10.2} | {:>7.1}× | {reads:>8.2} | {first_read:>12.3} |",
                 percent(&deck, &deck_m),
                 percent(&averaged(&deck), &averaged(&deck_m)),
                 percent(&piers, &piers_m),

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VehicleBridge" guid="{8bfc6acf-cdeb-bbec-3933-7abc51725c25}" description="Vehicle-bridge interaction with braking and acceleration (Ju &amp; Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements" generationTool="vehicle_bridge 0.1.0 gen_model_description" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VehicleBridge" guid="{299d8c41-628e-2d8d-f263-9e685a564c6a}" description="Vehicle-bridge interaction with braking and acceleration (Ju &amp; Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements" generationTool="vehicle_bridge 0.1.0 gen_model_description" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="VehicleBridge" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -344,6 +344,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver.fMax" valueReference="91" description="Modal bridge: keep every mode up to this natural frequency (0 = choose by solver.modes)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="Hz"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.modalIntegration" valueReference="92" description="Modal bridge: how its modes are stepped, &quot;newmark&quot; (as the finite-element bridge) or &quot;exact&quot; (each mode with omega*dt &lt;= 1 by its exact response to a load linear over the step: no period error)" causality="parameter" variability="fixed" initial="exact">
+      <String start="newmark"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

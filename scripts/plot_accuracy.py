@@ -22,7 +22,7 @@ GROUPS = [
     ("deck w and u (pointwise)", ["w", "u"], 5e-3),
     ("deck w and u (20 ms average)", ["w_avg", "u_avg"], 1e-3),
 ]
-VARIANTS = ["paper", "damped", "stiff-piers", "steady", "soft", "fine"]
+VARIANTS = ["paper", "damped", "stiff-piers", "steady", "soft", "fine", "modal-exact"]
 
 
 def worst(path):
@@ -43,7 +43,7 @@ def main():
     args = parser.parse_args()
     src, out = pathlib.Path(args.src), pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    fig, axes = plt.subplots(1, len(GROUPS), figsize=(13, 4.2), sharey=True)
+    fig, axes = plt.subplots(1, len(GROUPS), figsize=(13, 4.6), sharey=True)
     for variant in VARIANTS:
         path = src / f"{variant}.csv"
         if not path.exists():
@@ -70,9 +70,9 @@ def main():
         ax.grid(True, which="both", lw=0.3)
     axes[0].set_ylabel("largest error over the five cases (% of peak)")
     handles, labels = axes[0].get_legend_handles_labels()
-    axes[-1].legend(handles, labels, fontsize=8, loc="lower right")
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=len(labels))
     fig.suptitle("Error against dt = 1.25e-5 s, per variant of the paper cases", fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
     fig.savefig(out / "accuracy_per_step.png", dpi=110)
     print(out / "accuracy_per_step.png")
 

@@ -1,5 +1,6 @@
 //! `solver.bridge = "modal"` through the C API: with every mode kept the FMU's outputs are
-//! those of the finite-element bridge; its parameters are checked at
+//! those of the finite-element bridge; with `solver.modalIntegration = "exact"` they are
+//! closer to the converged solution at the same step; its parameters are checked at
 //! fmi2ExitInitializationMode with messages that name them; its state serializes and
 //! restores like the finite-element one.
 #![cfg(not(all(target_vendor = "apple", target_arch = "aarch64")))]
@@ -105,6 +106,24 @@ fn modal_parameters_are_checked_and_named() {
             &["solver.fMax = 0.5", "lowest natural frequency"],
         ),
         (
+            &[
+                MODAL,
+                Integer("solver.modes", 10),
+                Text("solver.modalIntegration", "Exact"),
+            ],
+            &[
+                "solver.modalIntegration = \"Exact\"",
+                "\"newmark\" or \"exact\"",
+            ],
+        ),
+        (
+            &[Text("solver.modalIntegration", "exact")],
+            &[
+                "solver.modalIntegration = \"exact\"",
+                "\"newmark\" when solver.bridge is \"fe\"",
+            ],
+        ),
+        (
             // 300 spans: 20,712 DOFs; 2000 modes exceed the eigensolve's work limit.
             &[
                 MODAL,
@@ -171,4 +190,52 @@ fn a_modal_state_serializes_and_restores_exactly() {
     g.ok(g.step(0.5, 0.5));
     assert_eq!(g.output_bits(), after);
     g.ok(unsafe { fmi2FreeFMUstate(g.c, &mut state) });
+}
+
+/// Body pitch and deck deflection at every 10 ms over 3 s of braking at 4 m/s², with
+/// `solver.dt` = `dt`.
+fn pitch_and_deflection(f: &Fmu, dt: f64) -> Vec<[f64; 2]> {
+    f.ok(f.set_real("solver.dt", dt));
+    f.ok(f.exit_init());
+    f.ok(f.set_real("a0", -4.0));
+    (0..300)
+        .map(|k| {
+            f.ok(f.step(k as f64 * 0.01, 0.01));
+            [f.real("vehicle.phi"), f.real("sensor[1].w")]
+        })
+        .collect()
+}
+
+/// The largest difference of each channel from `reference`, relative to its peak.
+fn relative_errors(run: &[[f64; 2]], reference: &[[f64; 2]]) -> [f64; 2] {
+    std::array::from_fn(|c| {
+        let peak = reference.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+        let diff = run
+            .iter()
+            .zip(reference)
+            .map(|(a, b)| (a[c] - b[c]).abs())
+            .fold(0.0, f64::max);
+        diff / peak
+    })
+}
+
+#[test]
+fn exact_modal_steps_are_closer_to_the_converged_solution() {
+    // The converged solution: the finite-element bridge at 80 steps per millisecond.
+    let reference = pitch_and_deflection(&Fmu::in_init("converged"), 1.25e-5);
+    let newmark = modal("modal_newmark", ALL_MODES);
+    let newmark = relative_errors(&pitch_and_deflection(&newmark, 1e-3), &reference);
+    let exact = modal("modal_exact", ALL_MODES);
+    exact.ok(exact.set_string("solver.modalIntegration", "exact"));
+    let exact = relative_errors(&pitch_and_deflection(&exact, 1e-3), &reference);
+    // The accuracy targets at 1 ms (docs/validation.md, section 5a): pitch within 0.2 %,
+    // deck deflection within 0.5 % pointwise.
+    assert!(
+        exact[0] <= 2e-3 && exact[1] <= 5e-3,
+        "exact: {exact:?}, newmark: {newmark:?}"
+    );
+    assert!(
+        exact[0] < newmark[0],
+        "exact: {exact:?}, newmark: {newmark:?}"
+    );
 }

@@ -51,6 +51,8 @@ const STRINGS: &[&str] = &[
     "%ZZ",
     "modal",
     "fe",
+    "exact",
+    "newmark",
 ];
 
 /// A modal bridge of more modes, or chosen up to a higher frequency (Hz), is not initialized:

@@ -75,6 +75,8 @@ pub enum Global {
     SolverModes,
     /// `solver.fMax`
     SolverFMax,
+    /// `solver.modalIntegration`
+    SolverModalIntegration,
 }
 
 /// A quantity of a vehicle's averaged motion.
@@ -592,6 +594,16 @@ pub static BRIDGE_MODEL_ROWS: &[GlobalRow] = &[
         "Modal bridge: keep every mode up to this natural frequency (0 = choose by solver.modes)",
     )
     .names(Param::MaxFrequency)
+    .reads_with_bridge_model(),
+    global(
+        Global::SolverModalIntegration,
+        "solver.modalIntegration",
+        VarType::String,
+        Start::String("newmark"),
+        None,
+        "Modal bridge: how its modes are stepped, \"newmark\" (as the finite-element bridge) or \"exact\" (each mode with omega*dt <= 1 by its exact response to a load linear over the step: no period error)",
+    )
+    .names(Param::ModeIntegration)
     .reads_with_bridge_model(),
 ];
 

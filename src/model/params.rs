@@ -19,7 +19,7 @@ use super::values::Values;
 use super::variables::Start;
 use super::vehicle_file::{self, MAX_VEHICLE_FILE_BYTES};
 use std::path::Path;
-use vbi_physics::config::MAX_MODES;
+use vbi_physics::config::{ModeIntegration, MAX_MODES};
 use vbi_physics::error::RoadField;
 use vbi_physics::vehicle::KindParams;
 use vbi_physics::Iso8608;
@@ -245,6 +245,29 @@ fn bridge_model(layout: &Layout, values: &Values) -> Result<BridgeModel, ModelEr
             modes_name,
             modes,
             "0 when solver.fMax is set (one of the two chooses the modes)",
+        )),
+    }
+}
+
+/// How a modal bridge's modes are stepped, from `solver.modalIntegration`.
+fn mode_integration(
+    layout: &Layout,
+    values: &Values,
+    model: BridgeModel,
+) -> Result<ModeIntegration, ModelError> {
+    let (at, name) = global_row(layout, Global::SolverModalIntegration);
+    match (values.string_at(at), model) {
+        ("newmark", _) => Ok(ModeIntegration::Newmark),
+        ("exact", BridgeModel::Modal(_)) => Ok(ModeIntegration::Exact),
+        ("exact", BridgeModel::FiniteElement) => Err(param_err(
+            name,
+            "\"exact\"",
+            "\"newmark\" when solver.bridge is \"fe\" (\"exact\" steps a modal bridge's modes)",
+        )),
+        (other, _) => Err(param_err(
+            name,
+            format!("\"{other}\""),
+            "\"newmark\" or \"exact\"",
         )),
     }
 }
@@ -506,6 +529,7 @@ pub fn build_config_for(
         ));
     }
     cfg.bridge_model = bridge_model(layout, values)?;
+    cfg.mode_integration = mode_integration(layout, values, cfg.bridge_model)?;
     cfg.validate().map_err(|e| match file_key(&e) {
         // A vehicle from a file: its parameters have no variables; the file's key is named.
         Some((v, key, value, allowed)) if file_of[slot_of[v].unwrap_or(0)].is_some() => {

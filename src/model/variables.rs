@@ -262,6 +262,7 @@ value_references! {
     SolverBridge;
     SolverModes;
     SolverFMax;
+    SolverModalIntegration;
 }
 
 /// The default FMU's variable table (the rows of [`Layout::default_fmu`] with their value

@@ -60,3 +60,15 @@ def test_a_scenario_takes_the_bridge_model(fmu_path, tmp_path, capsys):
     assert vbi(["simulate", str(tmp_path / "bad.toml"), "--fmu", str(fmu_path),
                 "--out", str(tmp_path / "bad"), "--no-plots"]) != 0
     assert "solver.modes = 0" in capsys.readouterr().err
+
+
+def test_exact_modal_steps_through_fmpy(fmu_path, unzipdir):
+    """solver.modalIntegration = "exact" as a user sets it: at dt = 1 ms the pitch and the deck
+    deflection are within the accuracy targets (0.2 % and 0.5 % of their peaks,
+    docs/validation.md section 5a) of the finite-element FMU at 80 steps per millisecond."""
+    converged = run(fmu_path, unzipdir, **{"solver.dt": 1.25e-5})
+    exact = run(fmu_path, unzipdir, **{"solver.bridge": "modal", "solver.modes": ALL_MODES,
+                                      "solver.modalIntegration": "exact"})
+    assert relative(converged, exact, "vehicle.phi") < 2e-3
+    for name in ("sensor[1].w", "sensor[2].w", "sensor[3].w"):
+        assert relative(converged, exact, name) < 5e-3, name

@@ -122,6 +122,25 @@ pub enum ModeSelection {
     UpTo(f64),
 }
 
+/// How a modal bridge's modes are stepped in time (the contract's `solver.modalIntegration`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ModeIntegration {
+    /// Newmark's rule with the solver's β and γ, as the finite-element bridge (`"newmark"`):
+    /// every mode kept is then the finite-element bridge in other coordinates.
+    #[default]
+    Newmark,
+    /// Each mode the step resolves (ω·dt ≤ [`EXACT_MODE_LIMIT`]) by its exact response to a
+    /// load linear over the step, the others by Newmark's rule (`"exact"`): no period error
+    /// in the resolved modes ([`crate::modal_exact`]).
+    Exact,
+}
+
+/// The largest ω·dt of a mode that [`ModeIntegration::Exact`] steps exactly: at least 2π
+/// steps per period. Above it the step no longer follows the mode; stepped exactly, a mode
+/// beyond the step's Nyquist frequency (ω·dt > π) would fold onto a slow one, while Newmark's
+/// rule keeps its response small and below that frequency.
+pub const EXACT_MODE_LIMIT: f64 = 1.0;
+
 /// The most modes a modal bridge may keep: the mode shapes take 8 bytes per mode and DOF.
 pub const MAX_MODES: usize = 2000;
 
@@ -150,6 +169,8 @@ pub struct SimulationConfig {
     pub bridge_solve: BridgeSolve,
     /// The bridge in its finite-element DOFs (default) or in modal coordinates.
     pub bridge_model: BridgeModel,
+    /// How a modal bridge's modes are stepped (Newmark by default).
+    pub mode_integration: ModeIntegration,
 }
 
 impl Default for SimulationConfig {
@@ -172,6 +193,7 @@ impl SimulationConfig {
             solve_path: SolvePath::LowRank,
             bridge_solve: BridgeSolve::Sparse,
             bridge_model: BridgeModel::FiniteElement,
+            mode_integration: ModeIntegration::Newmark,
         }
     }
 
@@ -237,6 +259,15 @@ impl SimulationConfig {
             BridgeModel::Modal(ModeSelection::UpTo(f)) => {
                 positive_max(Param::MaxFrequency, f, 1e9)?
             }
+        }
+        if self.mode_integration == ModeIntegration::Exact
+            && self.bridge_model == BridgeModel::FiniteElement
+        {
+            return Err(out_of_range(
+                Param::ModeIntegration,
+                1.0,
+                "\"newmark\" for the finite-element bridge (\"exact\" steps a modal bridge's modes)",
+            ));
         }
         if self.bridge_model != BridgeModel::FiniteElement && self.solve_path != SolvePath::LowRank
         {

@@ -97,6 +97,8 @@ pub enum Param {
     ModeCount,
     /// The highest natural frequency a modal bridge keeps.
     MaxFrequency,
+    /// How a modal bridge's modes are stepped.
+    ModeIntegration,
     /// A parameter of a scheme outside this crate (e.g. the validation crate's iteration
     /// tolerance), by that scheme's own name.
     Named(&'static str),
@@ -135,6 +137,7 @@ impl fmt::Display for Param {
             Self::BridgeModel => write!(f, "bridge model"),
             Self::ModeCount => write!(f, "number of bridge modes"),
             Self::MaxFrequency => write!(f, "highest bridge mode frequency"),
+            Self::ModeIntegration => write!(f, "bridge mode integration"),
             Self::Named(name) => write!(f, "{name}"),
         }
     }

@@ -41,6 +41,7 @@ pub mod error;
 pub mod kinematics;
 pub mod mesh;
 pub mod modal;
+pub mod modal_exact;
 pub mod newmark;
 pub mod outputs;
 pub mod rigid_link;
@@ -50,7 +51,9 @@ pub mod state;
 pub mod vehicle;
 
 pub use bridge_solve::BridgeSolve;
-pub use config::{BridgeConfig, BridgeModel, ModeSelection, Section, SimulationConfig, SolvePath};
+pub use config::{
+    BridgeConfig, BridgeModel, ModeIntegration, ModeSelection, Section, SimulationConfig, SolvePath,
+};
 pub use coupled::{AccelerationInput, Counters, Simulation};
 pub use error::{Param, PhysicsError};
 pub use newmark::NewmarkParams;

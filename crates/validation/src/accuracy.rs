@@ -5,7 +5,9 @@ use crate::cases::PaperCase;
 use crate::study::{
     channels, moving_average, relative_difference, run_fe_with, Series, SAMPLE, WINDOW,
 };
-use vbi_physics::config::SimulationConfig;
+use vbi_physics::config::{
+    BridgeModel, ModeIntegration, ModeSelection, SimulationConfig, MAX_MODES,
+};
 use vbi_physics::error::PhysicsError;
 
 /// The step of the converged reference runs (s): 80 steps per millisecond. Halving it moves
@@ -31,7 +33,18 @@ pub fn errors_at(
     variant: Variant,
     dts: &[f64],
 ) -> Result<Vec<[f64; GROUPS.len()]>, PhysicsError> {
-    let reference = run(case, variant, REFERENCE_DT)?;
+    errors_against(case, variant, dts, variant)
+}
+
+/// As [`errors_at`], against `reference` (another variant of the same model, e.g. another
+/// scheme) at [`REFERENCE_DT`].
+pub fn errors_against(
+    case: PaperCase,
+    variant: Variant,
+    dts: &[f64],
+    reference: Variant,
+) -> Result<Vec<[f64; GROUPS.len()]>, PhysicsError> {
+    let reference = run(case, reference, REFERENCE_DT)?;
     dts.iter()
         .map(|&dt| Ok(errors(case, &run(case, variant, dt)?, &reference)))
         .collect()
@@ -80,11 +93,17 @@ pub enum Variant {
     /// Piers 100 times stiffer (E), whose tops hardly move: a crossing finds the deck end
     /// where it was.
     StiffPiers,
+    /// The bridge in all its modes (`solver.bridge = "modal"`, every mode kept), stepped by
+    /// Newmark's rule: the finite-element bridge in other coordinates.
+    Modal,
+    /// The bridge in all its modes, the resolved ones stepped exactly
+    /// (`solver.modalIntegration = "exact"`).
+    ModalExact,
 }
 
 impl Variant {
     /// Every variant.
-    pub const ALL: [Variant; 7] = [
+    pub const ALL: [Variant; 9] = [
         Variant::Paper,
         Variant::Steady,
         Variant::Soft,
@@ -92,6 +111,8 @@ impl Variant {
         Variant::Damped,
         Variant::Literal,
         Variant::StiffPiers,
+        Variant::Modal,
+        Variant::ModalExact,
     ];
 
     /// The variant's name on the command line.
@@ -104,6 +125,8 @@ impl Variant {
             Variant::Damped => "damped",
             Variant::Literal => "literal",
             Variant::StiffPiers => "stiff-piers",
+            Variant::Modal => "modal",
+            Variant::ModalExact => "modal-exact",
         }
     }
 
@@ -129,6 +152,11 @@ impl Variant {
             Variant::Damped => config.bridge.damping_ratio = 0.02,
             Variant::Literal => config.contact_continuous = false,
             Variant::StiffPiers => config.bridge.pier.e *= 100.0,
+            Variant::Modal => config.bridge_model = every_mode(),
+            Variant::ModalExact => {
+                config.bridge_model = every_mode();
+                config.mode_integration = ModeIntegration::Exact;
+            }
         }
     }
 
@@ -139,6 +167,11 @@ impl Variant {
             _ => case.acceleration_at(t),
         }
     }
+}
+
+/// A modal bridge with every mode (the count is capped at the DOF count).
+fn every_mode() -> BridgeModel {
+    BridgeModel::Modal(ModeSelection::Count(MAX_MODES))
 }
 
 /// Per group of [`GROUPS`]: the largest difference over time between `run` and `reference`

@@ -7,9 +7,10 @@
 //! reference's own error is at most 0.0022 % on the body and 0.01 % on the deck, far inside
 //! them.
 //!
-//! The paper's cases are undamped, and at 1 ms they miss the body target: that limit has its
-//! own test, which also shows its cause.
-use vbi_validation::accuracy::{errors_at, group, Variant, GROUPS};
+//! The paper's cases are undamped, and at 1 ms the trapezoidal rule misses the body target:
+//! that limit has its own test, which also shows its cause. Stepping the bridge's resolved
+//! modes exactly (`solver.modalIntegration = "exact"`) removes it.
+use vbi_validation::accuracy::{errors_against, errors_at, group, Variant, GROUPS};
 use vbi_validation::cases::PaperCase;
 
 /// The targets: (group, largest relative error).
@@ -89,4 +90,15 @@ fn known_limit_the_undamped_pier_ringing_reaches_the_body_through_the_crossing()
         "ex1-1 stiff piers pitch: {:.4} %",
         100.0 * stiff
     );
+}
+
+/// The bridge in all its modes, the resolved ones stepped exactly: at 1 ms every target is met,
+/// against the finite-element bridge's own converged solution (trapezoidal rule at
+/// 1.25e-5 s: the same model by another scheme).
+#[test]
+fn exact_modal_steps_meet_the_targets_at_one_millisecond() {
+    for case in [PaperCase::Ex1Case1, PaperCase::Ex2Case3] {
+        let e = errors_against(case, Variant::ModalExact, &[1e-3], Variant::Paper).unwrap();
+        assert_targets(case, Variant::ModalExact, 1e-3, &e[0]);
+    }
 }

@@ -9,15 +9,27 @@
 use super::contact::{ContactShape, ContactSpec};
 use super::contact_system::ContactCoupling;
 use super::dense::{band_lu_solve_in_place, Band};
+use super::operator::MAX_DISPLACEMENT;
 use crate::damping::Rayleigh;
 use crate::modal::ModalBasis;
+use crate::modal_exact::ExactStep;
 use crate::newmark::NewmarkCoefficients;
+use crate::state::Dofs;
 
 /// The constant data and scratch of the modal bridge for one step length.
 #[derive(Debug)]
 pub struct ModalStep {
-    /// `1 / Aᵢ` per mode.
+    /// Per mode, the compliance to the end-of-step load: `1 / Aᵢ` (trapezoidal rule) or the
+    /// exact step's `b₁`.
     inverse: Vec<f64>,
+    /// Per mode, the exact step (`None` for a mode left to the trapezoidal rule), when the
+    /// modes are stepped exactly.
+    exact: Option<Vec<Option<ExactStep>>>,
+    /// The trapezoidal rule's coefficients.
+    coefficients: NewmarkCoefficients,
+    /// Per mode, the start load p₀ and the end displacement's free part (exact steps only).
+    load_start: Vec<f64>,
+    free: Vec<f64>,
     /// `b·ωᵢ²`: the stiffness-proportional damping per mode.
     stiffness_damping: Vec<f64>,
     /// Per contact, its shape row over the modes (contact after contact).
@@ -44,6 +56,7 @@ impl ModalStep {
         co: &NewmarkCoefficients,
         rayleigh: Rayleigh,
         contacts: usize,
+        exact: Option<f64>,
     ) -> ModalStep {
         let r = basis.modes();
         let stiffness_damping: Vec<f64> = basis
@@ -51,16 +64,34 @@ impl ModalStep {
             .iter()
             .map(|w| rayleigh.stiffness * w * w)
             .collect();
-        let inverse = basis
-            .omega
-            .iter()
-            .zip(&stiffness_damping)
-            .map(|(w, bw2)| 1.0 / (co.mass + co.damping * (rayleigh.mass + bw2) + w * w))
+        let exact: Option<Vec<Option<ExactStep>>> = exact.map(|limit| {
+            basis
+                .omega
+                .iter()
+                .zip(&stiffness_damping)
+                .map(|(w, bw2)| {
+                    (w * co.dt <= limit).then(|| ExactStep::new(*w, rayleigh.mass + bw2, co.dt))
+                })
+                .collect()
+        });
+        let trapezoidal = |i: usize| {
+            let (w, bw2) = (basis.omega[i], stiffness_damping[i]);
+            1.0 / (co.mass + co.damping * (rayleigh.mass + bw2) + w * w)
+        };
+        let inverse = (0..r)
+            .map(|i| match exact.as_ref().and_then(|e| e[i]) {
+                Some(step) => step.b1,
+                None => trapezoidal(i),
+            })
             .collect();
         let m = contacts;
         let band = full_band(m);
         ModalStep {
             inverse,
+            load_start: vec![0.0; if exact.is_some() { r } else { 0 }],
+            free: vec![0.0; if exact.is_some() { r } else { 0 }],
+            exact,
+            coefficients: *co,
             stiffness_damping,
             rows: vec![0.0; m * r],
             scaled: vec![0.0; m * r],
@@ -73,24 +104,65 @@ impl ModalStep {
         }
     }
 
-    /// The free response `x₀ = A⁻¹ (M·p_m' + b·Ω²·p_c − U g)` into `x`, from the predictors
-    /// (`predictor_mass` holds `p_m + a·p_c`, as for the finite-element bridge; M = I) and the
-    /// contact loads `g = k·t + P`; also forms the contacts' modal rows from `shapes`.
-    #[allow(clippy::too_many_arguments)]
+    /// Whether the modes are stepped exactly ([`ExactStep`]) rather than by the trapezoidal
+    /// rule.
+    pub fn is_exact(&self) -> bool {
+        self.exact.is_some()
+    }
+
+    /// The free part of the step, scaled by `A` (so that [`ModalStep::free_response`] can add
+    /// the contact loads before dividing), into `x`: `M·p_m' + b·Ω²·p_c` from the trapezoidal
+    /// predictors (`predictor_mass` holds `p_m + a·p_c`, as for the finite-element bridge;
+    /// M = I), or for exact steps the free end displacement over `b₁`.
+    pub fn start(
+        &mut self,
+        basis: &ModalBasis,
+        rayleigh: Rayleigh,
+        bridge: &Dofs,
+        predictors: (&[f64], &[f64]),
+        x: &mut [f64],
+    ) {
+        let r = basis.modes();
+        match &self.exact {
+            None => {
+                let (pm, pc) = predictors;
+                for i in 0..r {
+                    x[i] = pm[i] + self.stiffness_damping[i] * pc[i];
+                }
+            }
+            Some(steps) => {
+                let co = &self.coefficients;
+                for (i, step) in steps.iter().enumerate() {
+                    let (q, v, a) = (bridge.d[i], bridge.v[i], bridge.a[i]);
+                    let Some(step) = step else {
+                        let pc = co.damping_predictor(q, v, a);
+                        let pm = co.mass_predictor(q, v, a) + rayleigh.mass * pc;
+                        x[i] = pm + self.stiffness_damping[i] * pc;
+                        continue;
+                    };
+                    let w2 = basis.omega[i] * basis.omega[i];
+                    // The start load from the start state, so that the start accelerations'
+                    // corrections (a deck-end crossing) raise it as they raise a.
+                    let p0 = a + (rayleigh.mass + self.stiffness_damping[i]) * v + w2 * q;
+                    self.load_start[i] = p0;
+                    self.free[i] = step.free_displacement(q, v, p0);
+                    x[i] = self.free[i] / step.b1;
+                }
+            }
+        }
+    }
+
+    /// The free response `x₀ = A⁻¹ (x − U g)` in place, `x` from [`ModalStep::start`], with
+    /// the contact loads `g = k·t + P`; also forms the contacts' modal rows from `shapes`.
     pub fn free_response(
         &mut self,
         basis: &ModalBasis,
         shapes: &[ContactShape],
         contacts: &[ContactSpec],
         targets: &[f64],
-        predictor_mass: &[f64],
-        predictor_damping: &[f64],
         x: &mut [f64],
     ) {
         let r = basis.modes();
-        for i in 0..r {
-            x[i] = predictor_mass[i] + self.stiffness_damping[i] * predictor_damping[i];
-        }
         for (c, (shape, spec)) in shapes.iter().zip(contacts).enumerate() {
             self.on_deck[c] = shape.len > 0;
             let row = &mut self.rows[c * r..(c + 1) * r];
@@ -167,6 +239,46 @@ impl ModalStep {
             }
         }
         true
+    }
+
+    /// For exact steps, moves the modes to the end displacements `x`: the end loads from
+    /// `x = free + b₁·p₁`, the velocities from the exact step, the accelerations from the
+    /// equations of motion. Returns the sum of the new accelerations (NaN when a displacement
+    /// exceeds [`MAX_DISPLACEMENT`]), as the trapezoidal update does.
+    pub fn exact_update(
+        &self,
+        basis: &ModalBasis,
+        rayleigh: Rayleigh,
+        bridge: &mut Dofs,
+        x: &[f64],
+    ) -> f64 {
+        let Some(steps) = &self.exact else {
+            return f64::NAN;
+        };
+        let (mut sum, mut largest) = (0.0, 0.0_f64);
+        for (i, step) in steps.iter().enumerate() {
+            let (d, v, a) = (bridge.d[i], bridge.v[i], bridge.a[i]);
+            let (v1, a1) = match step {
+                None => self.coefficients.update(d, v, a, x[i]),
+                Some(step) => {
+                    let p1 = (x[i] - self.free[i]) / step.b1;
+                    let v1 = step.velocity(d, v, self.load_start[i], p1);
+                    let w2 = basis.omega[i] * basis.omega[i];
+                    (
+                        v1,
+                        p1 - (rayleigh.mass + self.stiffness_damping[i]) * v1 - w2 * x[i],
+                    )
+                }
+            };
+            (bridge.d[i], bridge.v[i], bridge.a[i]) = (x[i], v1, a1);
+            sum += a1;
+            largest = largest.max(x[i].abs());
+        }
+        if largest > MAX_DISPLACEMENT {
+            f64::NAN
+        } else {
+            sum
+        }
     }
 
     /// The road displacement `(N Φ)_c · q` under contact c for modal displacements `q` (the

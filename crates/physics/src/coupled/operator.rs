@@ -12,7 +12,7 @@ use super::modal_step::ModalStep;
 use super::{Counters, Model, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
 use crate::bridge_solve::BridgeFactor;
-use crate::config::SolvePath;
+use crate::config::{ModeIntegration, SolvePath, EXACT_MODE_LIMIT};
 use crate::damping::Rayleigh;
 use crate::newmark::NewmarkCoefficients;
 use crate::sparse::Cholesky;
@@ -140,6 +140,8 @@ impl StepOperator {
                         &coefficients,
                         rayleigh,
                         contacts.len(),
+                        (config.mode_integration == ModeIntegration::Exact)
+                            .then_some(EXACT_MODE_LIMIT),
                     ))),
                     None => {
                         let template = template.and_then(|t| match &t.path {
@@ -247,14 +249,21 @@ impl StepOperator {
                     let Some(basis) = modal else {
                         return Err(StepFailure::Singular("modal bridge"));
                     };
-                    bridge_predictors(&co, rayleigh, &state.bridge, work);
+                    if !step.is_exact() {
+                        bridge_predictors(&co, rayleigh, &state.bridge, work);
+                    }
+                    step.start(
+                        basis,
+                        rayleigh,
+                        &state.bridge,
+                        (&work.predictor_mass[..n], &work.predictor_damping[..n]),
+                        &mut work.rhs_bridge,
+                    );
                     step.free_response(
                         basis,
                         &work.shapes,
                         contacts,
                         &work.targets,
-                        &work.predictor_mass[..n],
-                        &work.predictor_damping[..n],
                         &mut work.rhs_bridge,
                     );
                 }
@@ -368,8 +377,17 @@ impl StepOperator {
                 counters.numeric_factorizations += 1;
             }
         }
-        // Newmark update of velocities and accelerations.
-        let mut sum = newmark_update(&co, &mut state.bridge, &work.rhs_bridge);
+        // Newmark update of velocities and accelerations (the bridge's modes by their exact
+        // step, if so chosen).
+        let mut sum = match (&self.path, modal) {
+            (PathData::LowRank(data), Some(basis)) => match &data.bridge {
+                BridgePart::Modal(step) if step.is_exact() => {
+                    step.exact_update(basis, rayleigh, &mut state.bridge, &work.rhs_bridge)
+                }
+                _ => newmark_update(&co, &mut state.bridge, &work.rhs_bridge),
+            },
+            _ => newmark_update(&co, &mut state.bridge, &work.rhs_bridge),
+        };
         for (v, vs) in vehicles.iter().zip(state.vehicles.iter_mut()) {
             let n = v.model.n_dofs();
             sum += newmark_update(&co, &mut vs.dofs, &work.rhs_vehicle[v.offset..v.offset + n]);

@@ -4,11 +4,14 @@
 //!
 //! ```text
 //! accuracy_study [--case all|ex2-1] [--variant paper] [--dts 1e-3,5e-4,2.5e-4,1.25e-4]
-//!                [--ref-dt 1.25e-5] [--x0 m] [--v0 m/s] [--series DIR] [--out summary.csv]
+//!                [--ref-dt 1.25e-5] [--ref-variant V] [--x0 m] [--v0 m/s] [--series DIR]
+//!                [--out summary.csv]
 //! ```
 //! Variants (`vbi_validation::accuracy::Variant`): `paper`, `steady` (a0 = 0), `soft`
 //! (contact springs 3.85e8 N/m), `fine` (24 elements per span), `damped` (2 % Rayleigh),
-//! `literal` (the paper's switching at the deck ends), `stiff-piers` (pier E × 100). `--x0`
+//! `literal` (the paper's switching at the deck ends), `stiff-piers` (pier E × 100), `modal`
+//! (every mode, Newmark's rule), `modal-exact` (every mode, the resolved ones stepped exactly).
+//! The reference is the same variant unless `--ref-variant` names another. `--x0`
 //! and `--v0` override the vehicle's start; `--series` writes every run's sampled channels as
 //! CSV. Prints, per case and dt, the groups' errors (`accuracy::errors`) and the observed order
 //! against the previous dt, and writes the summary (case, variant, dt, one column per group)
@@ -49,6 +52,11 @@ fn main() {
         .map(|d| d.parse().unwrap_or_else(|_| fail(format!("bad dt {d}"))))
         .collect();
     let ref_dt = number("--ref-dt").unwrap_or(REFERENCE_DT);
+    let reference_variant = match option("--ref-variant") {
+        Some(name) => Variant::from_name(&name)
+            .unwrap_or_else(|| fail(format!("unknown --ref-variant {name}"))),
+        None => variant,
+    };
     let (x0, v0) = (number("--x0"), number("--v0"));
     let series_dir = option("--series");
 
@@ -63,7 +71,7 @@ fn main() {
         .into_iter()
         .filter(|c| only == "all" || c.name() == only)
     {
-        let run = |dt: f64, label: &str| -> Series {
+        let run = |variant: Variant, dt: f64, label: &str| -> Series {
             let adjust = |config: &mut SimulationConfig| {
                 variant.adjust(config);
                 if let Some(x0) = x0 {
@@ -83,10 +91,10 @@ fn main() {
             }
             series
         };
-        let reference = run(ref_dt, "ref");
+        let reference = run(reference_variant, ref_dt, "ref");
         let mut previous: Option<[f64; GROUPS.len()]> = None;
         for &dt in &dts {
-            let e = errors(case, &run(dt, &format!("{dt:e}")), &reference);
+            let e = errors(case, &run(variant, dt, &format!("{dt:e}")), &reference);
             let cells = e.map(|v| format!("{:>9.3}%", 100.0 * v)).join(" ");
             eprintln!("{:<6} {dt:>8.2e}  {cells}", case.name());
             if let Some(p) = previous {

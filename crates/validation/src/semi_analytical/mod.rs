@@ -161,6 +161,7 @@ impl SemiAnalyticalConfig {
             solve_path: Default::default(),
             bridge_solve: Default::default(),
             bridge_model: Default::default(),
+            mode_integration: Default::default(),
         }
         .validate()?;
         if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
