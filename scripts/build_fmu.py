@@ -2,7 +2,8 @@
 """Builds the Rust library and packs it as the FMI 2.0 Co-Simulation FMU dist/VehicleBridge.fmu,
 or as a slot build of it.
 
-    python3 scripts/build_fmu.py [--no-cargo] [--platforms P[,P...]] [--out dist/VehicleBridge.fmu]
+    python3 scripts/build_fmu.py [--no-cargo] [--platforms P[,P...]] [--profile release]
+                                 [--out dist/VehicleBridge.fmu]
     python3 scripts/build_fmu.py --vehicles N [--sensors M] [--axles J] [--piers P] [...]
     python3 scripts/build_fmu.py --binaries-from dist/VehicleBridge.fmu [--vehicles N ...] [...]
 
@@ -50,7 +51,8 @@ build's output goes to <target>/build-logs/<folder>.log, printed when the build 
 
 Steps:
 
-1. `cargo build --release --lib` (unless --no-cargo), native and per cross target, all at once; the library
+1. `cargo build --profile release --lib` (`--profile` chooses another; unless --no-cargo), native
+   and per cross target, all at once; the library
    is looked up in cargo's target directory (`cargo metadata`, which honours CARGO_TARGET_DIR
    and .cargo/config). The release profile has no debug info (Cargo.toml), on every target.
    A slot build first builds and runs gen_model_description (it must write the committed
@@ -60,7 +62,7 @@ Steps:
      modelDescription.xml               modelDescription/modelDescription.xml (a slot build:
                                         gen_model_description's for it) + the list of the
                                         packed binaries (VendorAnnotations)
-     binaries/linux64/<id>.so           <target>/release/libvehicle_bridge.so
+     binaries/linux64/<id>.so           <target>/release/libvehicle_bridge.so (or --profile's)
      binaries/win64/<id>.dll            <target>/cross/win64/x86_64-pc-windows-gnu/release/vehicle_bridge.dll
      binaries/aarch64-linux/<id>.so     <target>/cross/aarch64-linux/aarch64-unknown-linux-gnu/release/libvehicle_bridge.so
      documentation/index.html           generated from modelDescription.xml (the model, the
@@ -139,10 +141,10 @@ class Platform:
         """The Rust target triple of the binary."""
         return self.triple or NATIVE_TRIPLE
 
-    def library(self, target: Path) -> Path:
+    def library(self, target: Path, profile: str = "release") -> Path:
         if self.triple is None:
-            return target / "release" / self.built_name
-        return target / "cross" / self.folder / self.triple / "release" / self.built_name
+            return target / profile / self.built_name
+        return target / "cross" / self.folder / self.triple / profile / self.built_name
 
     def missing(self) -> list[str]:
         """What this machine lacks to build the platform (empty: it can)."""
@@ -184,22 +186,24 @@ def cross_env(p: Platform, target: Path) -> dict[str, str]:
     return env
 
 
-def build_command(p: Platform, target: Path) -> tuple[list[str], dict[str, str] | None]:
-    """The cargo command that builds the platform's library, and its environment."""
+def build_command(p: Platform, target: Path,
+                  profile: str = "release") -> tuple[list[str], dict[str, str] | None]:
+    """The cargo command that builds the platform's library with the cargo `profile`, and its
+    environment."""
     if p.triple is None:
-        return ["cargo", "build", "--release", "--lib"], None
-    return ([str(CROSS_CARGO), "build", "--release", "--lib", "--target", p.triple,
+        return ["cargo", "build", "--profile", profile, "--lib"], None
+    return ([str(CROSS_CARGO), "build", "--profile", profile, "--lib", "--target", p.triple,
              "-Zbuild-std=std,panic_unwind"], cross_env(p, target))
 
 
-def build(platforms: list[Platform], target: Path) -> None:
+def build(platforms: list[Platform], target: Path, profile: str = "release") -> None:
     """Builds every platform's library at once (see the module docstring); exits with the log
     of each build that failed."""
     logs = target / "build-logs"
     logs.mkdir(parents=True, exist_ok=True)
     running = []
     for p in platforms:
-        cmd, env = build_command(p, target)
+        cmd, env = build_command(p, target, profile)
         log = logs / f"{p.folder}.log"
         print(f"build_fmu: [{p.folder}]", " ".join(cmd), f"(log: {log})", flush=True)
         with open(log, "wb") as f:
@@ -657,6 +661,10 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--platforms", metavar="P[,P...]",
                     help=f"binaries to build and pack: {', '.join(PLATFORMS)} or all "
                          "(default: all that this machine can build)")
+    ap.add_argument("--profile", default="release",
+                    help="the cargo profile of the library (default: release, thin LTO and one "
+                         "codegen unit; ci: the same code generation without them, which "
+                         "builds in three quarters of the time, scripts/main.sh)")
     ap.add_argument("--binaries-from", metavar="FMU", type=Path,
                     help="pack the binaries of FMU, byte for byte, instead of building them "
                          "(all it has, or those of --platforms)")
@@ -700,8 +708,8 @@ def main(argv: list[str]) -> int:
         libraries, source = shipped, f" from {args.binaries_from}"
     else:
         if not args.no_cargo:
-            build(platforms, target)
-        paths = {p: p.library(target) for p in platforms}
+            build(platforms, target, args.profile)
+        paths = {p: p.library(target, args.profile) for p in platforms}
         absent = [f"build_fmu: {lib} not found (did the {p.folder} build run?)"
                   for p, lib in paths.items() if not lib.is_file()]
         if absent:
