@@ -113,7 +113,8 @@ impl ModalStep {
     /// The free part of the step, scaled by `A` (so that [`ModalStep::free_response`] can add
     /// the contact loads before dividing), into `x`: `M·p_m' + b·Ω²·p_c` from the trapezoidal
     /// predictors (`predictor_mass` holds `p_m + a·p_c`, as for the finite-element bridge;
-    /// M = I), or for exact steps the free end displacement over `b₁`.
+    /// M = I), or for exact steps the free end displacement over `b₁` (the modes left to the
+    /// trapezoidal rule take their predictors there too).
     pub fn start(
         &mut self,
         basis: &ModalBasis,
@@ -123,23 +124,21 @@ impl ModalStep {
         x: &mut [f64],
     ) {
         let r = basis.modes();
+        let (pm, pc) = predictors;
+        let trapezoidal = |i: usize| pm[i] + self.stiffness_damping[i] * pc[i];
         match &self.exact {
             None => {
-                let (pm, pc) = predictors;
-                for i in 0..r {
-                    x[i] = pm[i] + self.stiffness_damping[i] * pc[i];
+                for (i, x) in x.iter_mut().enumerate().take(r) {
+                    *x = trapezoidal(i);
                 }
             }
             Some(steps) => {
-                let co = &self.coefficients;
                 for (i, step) in steps.iter().enumerate() {
-                    let (q, v, a) = (bridge.d[i], bridge.v[i], bridge.a[i]);
                     let Some(step) = step else {
-                        let pc = co.damping_predictor(q, v, a);
-                        let pm = co.mass_predictor(q, v, a) + rayleigh.mass * pc;
-                        x[i] = pm + self.stiffness_damping[i] * pc;
+                        x[i] = trapezoidal(i);
                         continue;
                     };
+                    let (q, v, a) = (bridge.d[i], bridge.v[i], bridge.a[i]);
                     let w2 = basis.omega[i] * basis.omega[i];
                     // The start load from the start state, so that the start accelerations'
                     // corrections (a deck-end crossing) raise it as they raise a.

@@ -249,9 +249,7 @@ impl StepOperator {
                     let Some(basis) = modal else {
                         return Err(StepFailure::Singular("modal bridge"));
                     };
-                    if !step.is_exact() {
-                        bridge_predictors(&co, rayleigh, &state.bridge, work);
-                    }
+                    bridge_predictors(&co, rayleigh, &state.bridge, work);
                     step.start(
                         basis,
                         rayleigh,
