@@ -1,4 +1,4 @@
-//! Time per Newmark step through the FMU's C ABI, as a master runs it: the built shared
+//! Time per step of the default FMU through its C ABI, as a master runs it: the built shared
 //! library (`libvehicle_bridge.so` of the bench's own profile, `target/release/` for
 //! `cargo bench`, after `cargo build --release --lib`; or the file `VBI_FMU_LIB` names, e.g.
 //! the binary of an unzipped FMU) is opened with `dlopen`, and the paper's example 2 is run through
@@ -11,11 +11,12 @@
 //! ```text
 //! cargo build --release --lib && cargo bench --bench fmu_step   # 9 runs of each
 //! cargo bench --bench fmu_step -- --quick   # or VB_BENCH_QUICK=1: 2 runs of 1 s of simulation
+//! VBI_FMU_LIB=other.so VBI_FMU_GUID='{...}' cargo bench --bench fmu_step   # another build's
 //! ```
 use std::ffi::{c_char, c_void, CString};
 use std::time::Instant;
 
-use vbi_physics::{AccelerationInput, Simulation, SimulationConfig};
+use vbi_physics::{AccelerationInput, ModeIntegration, Simulation, SimulationConfig};
 use vehicle_bridge::fmi2::types::*;
 
 type Instantiate = unsafe extern "C" fn(
@@ -111,7 +112,9 @@ impl Library {
     /// step alone, ms for instantiation and initialization).
     fn run(&self, stop: f64) -> (f64, f64) {
         let name = CString::new("bench").expect("name");
-        let guid = CString::new(vehicle_bridge::model::guid()).expect("guid");
+        // Another build's library (an earlier commit's, to compare) has its own GUID.
+        let guid = std::env::var("VBI_FMU_GUID").unwrap_or_else(|_| vehicle_bridge::model::guid());
+        let guid = CString::new(guid).expect("guid");
         // SAFETY: `quiet` has the ABI of the variadic logger for the FMU's calls (see there).
         let logger = unsafe {
             std::mem::transmute::<
@@ -164,9 +167,13 @@ impl Library {
     }
 }
 
-/// The same case on the physics core: µs per step.
+/// The same case on the physics core, stepped as the FMU's default steps it (its bridge in all
+/// its modes, `ModeIntegration::Auto`): µs per step.
 fn core_run(stop: f64) -> f64 {
-    let config = SimulationConfig::paper_example2();
+    let config = SimulationConfig {
+        mode_integration: ModeIntegration::Auto,
+        ..SimulationConfig::paper_example2()
+    };
     let mut sim = Simulation::new(config).expect("build");
     let steps = (stop / 1e-3).round() as usize;
     let inputs = [AccelerationInput::held(0.0)];

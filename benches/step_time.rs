@@ -7,7 +7,10 @@
 //! cargo bench --bench step_time -- --filter 300 # only cases whose name contains "300"
 //! cargo bench --bench step_time -- --path lowrank  # only one solve path (lowrank|monolithic)
 //! cargo bench --bench step_time -- --filter dense   # the dense/sparse bridge-solve crossover
+//! cargo bench --bench step_time -- --rule auto      # the FMU's default time rule (newmark|auto|exact)
 //! ```
+//! The cases are stepped by Newmark's rule unless `--rule` says otherwise (`auto` steps
+//! example 2 in all its modes, the FMU's default; the viaducts keep Newmark's rule).
 //!
 //! No dependencies: a hand-written harness with `std::time::Instant`. Each case is built once
 //! (construction = mesh, assembly, AMD ordering, factorization; timed separately), warmed up,
@@ -23,8 +26,8 @@ use vbi_physics::mesh::W;
 use vbi_physics::sparse::Cholesky;
 use vbi_physics::vehicle::{trains, HslmA, RailCarParams, TrainParams};
 use vbi_physics::{
-    AccelerationInput, BridgeConfig, BridgeSolve, Simulation, SimulationConfig, SolvePath,
-    VehicleConfig, VehicleKind,
+    AccelerationInput, BridgeConfig, BridgeSolve, ModeIntegration, Simulation, SimulationConfig,
+    SolvePath, VehicleConfig, VehicleKind,
 };
 
 const A0: f64 = -2.0;
@@ -142,8 +145,12 @@ fn config(
     }
     cfg.solve_path = path;
     cfg.vehicles = fleet.vehicles(n_spans);
+    cfg.mode_integration = *RULE.get().unwrap_or(&ModeIntegration::Newmark);
     cfg
 }
+
+/// The bridge's time rule of every case (`--rule`).
+static RULE: std::sync::OnceLock<ModeIntegration> = std::sync::OnceLock::new();
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
@@ -506,6 +513,18 @@ fn main() {
         .position(|a| a == "--path")
         .and_then(|i| args.get(i + 1))
         .map(|p| p.to_ascii_lowercase());
+    let rule = match args
+        .iter()
+        .position(|a| a == "--rule")
+        .and_then(|i| args.get(i + 1))
+        .map(String::as_str)
+    {
+        None | Some("newmark") => ModeIntegration::Newmark,
+        Some("auto") => ModeIntegration::Auto,
+        Some("exact") => ModeIntegration::Exact,
+        Some(other) => panic!("--rule {other}: newmark, auto or exact"),
+    };
+    RULE.set(rule).expect("set once");
     let keep_path = |p: SolvePath| {
         only_path
             .as_ref()

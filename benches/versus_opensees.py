@@ -9,6 +9,7 @@ of each is reported, with the ratio and the load average before and after.
     python benches/versus_opensees.py                  # ex2, 30 and 300 spans, 5 rounds
     python benches/versus_opensees.py --cases ex2 --rounds 9
     python benches/versus_opensees.py --cases 30x10,300x10,300x20 --rounds 3   # N vehicles
+    python benches/versus_opensees.py --cases ex2 --rule auto   # the FMU's default time rule
 
 Run it with the Python that has openseespy (benches/run_all.sh sets up target/venv-bench);
 `cargo bench --bench step_time --no-run` must have built the bench (this script does it).
@@ -48,9 +49,9 @@ def rust_bench():
     return exe[-1]
 
 
-def rust_once(exe, filter, name):
-    out = subprocess.run([exe, "--filter", filter, "--path", "lowrank"], cwd=ROOT, check=True,
-                         capture_output=True, text=True).stdout
+def rust_once(exe, filter, name, rule):
+    out = subprocess.run([exe, "--filter", filter, "--path", "lowrank", "--rule", rule],
+                         cwd=ROOT, check=True, capture_output=True, text=True).stdout
     for line in out.splitlines():
         cells = [c.strip() for c in line.split("|")]
         if len(cells) > 6 and cells[1] == name and cells[2] == "LowRank":
@@ -74,6 +75,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", default="ex2,30,300")
     ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--rule", default="newmark",
+                    help="the bridge's time rule in step_time: newmark (the paper's scheme), auto "
+                         "(the FMU's default: example 2 in all its modes, stepped exactly)")
     args = ap.parse_args()
     exe = rust_bench()
     with open("/proc/cpuinfo") as f:
@@ -86,7 +90,7 @@ def main():
         filter, name, peer_case = CASES[key]
         ours, theirs, dofs = [], [], None
         for _ in range(args.rounds):
-            dofs, us = rust_once(exe, filter, name)
+            dofs, us = rust_once(exe, filter, name, args.rule)
             ours.append(us)
             peer_dofs, us = peer_once(peer_case)
             theirs.append(us)

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VehicleBridge" guid="{299d8c41-628e-2d8d-f263-9e685a564c6a}" description="Vehicle-bridge interaction with braking and acceleration (Ju &amp; Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements" generationTool="vehicle_bridge 0.1.0 gen_model_description" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VehicleBridge" guid="{07f70e7b-cf58-2074-dd75-221ec89206da}" description="Vehicle-bridge interaction with braking and acceleration (Ju &amp; Lin 2007): 2-D frame bridge, two-axle 7-DOF vehicle, moving wheel elements" generationTool="vehicle_bridge 0.1.0 gen_model_description" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="VehicleBridge" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -345,8 +345,8 @@
     <ScalarVariable name="solver.fMax" valueReference="91" description="Modal bridge: keep every mode up to this natural frequency (0 = choose by solver.modes)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0" unit="Hz"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.modalIntegration" valueReference="92" description="Modal bridge: how its modes are stepped, &quot;newmark&quot; (as the finite-element bridge) or &quot;exact&quot; (each mode with omega*dt &lt;= 1 by its exact response to a load linear over the step: no period error)" causality="parameter" variability="fixed" initial="exact">
-      <String start="newmark"/>
+    <ScalarVariable name="solver.modalIntegration" valueReference="92" description="How the bridge is stepped in time: &quot;newmark&quot; (the paper&apos;s scheme), &quot;exact&quot; (in its modes, each with omega*dt &lt;= 1 by its exact response to a load linear over the step: no period error; a finite-element bridge of at most 500 free DOFs in all its modes) or &quot;auto&quot; (exact where the modes are at hand: a modal bridge, or a finite-element one of at most 500 free DOFs)" causality="parameter" variability="fixed" initial="exact">
+      <String start="auto"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -14,11 +14,20 @@ use vehicle_bridge::model::variables::{Causality, VARIABLES};
 /// Example 2's bridge has 93 free DOFs.
 const ALL_MODES: i32 = 93;
 
-/// The FMU in initialization mode with the modal bridge of `modes` modes.
+/// The FMU in initialization mode with the modal bridge of `modes` modes, stepped by
+/// Newmark's rule.
 fn modal(name: &str, modes: i32) -> Fmu {
-    let f = Fmu::in_init(name);
+    let f = newmark(name);
     f.ok(f.set_string("solver.bridge", "modal"));
     f.ok(f.set_integer("solver.modes", modes));
+    f
+}
+
+/// The FMU in initialization mode with Newmark's rule (the paper's scheme) in place of the
+/// default "auto".
+fn newmark(name: &str) -> Fmu {
+    let f = Fmu::in_init(name);
+    f.ok(f.set_string("solver.modalIntegration", "newmark"));
     f
 }
 
@@ -45,7 +54,7 @@ fn outputs(f: &Fmu) -> Vec<Vec<f64>> {
 
 #[test]
 fn every_mode_kept_gives_the_finite_element_outputs() {
-    let fe = Fmu::in_init("fe");
+    let fe = newmark("fe");
     fe.ok(fe.exit_init());
     let m = modal("modal_all", ALL_MODES);
     m.ok(m.exit_init());
@@ -113,14 +122,18 @@ fn modal_parameters_are_checked_and_named() {
             ],
             &[
                 "solver.modalIntegration = \"Exact\"",
-                "\"newmark\" or \"exact\"",
+                "\"auto\", \"newmark\" or \"exact\"",
             ],
         ),
         (
-            &[Text("solver.modalIntegration", "exact")],
+            // 30 spans: 822 DOFs, too many to step in all their modes.
+            &[
+                Integer("bridge.nSpans", 30),
+                Text("solver.modalIntegration", "exact"),
+            ],
             &[
                 "solver.modalIntegration = \"exact\"",
-                "\"newmark\" when solver.bridge is \"fe\"",
+                "bridge of 822 free DOFs",
             ],
         ),
         (
@@ -222,12 +235,21 @@ fn relative_errors(run: &[[f64; 2]], reference: &[[f64; 2]]) -> [f64; 2] {
 #[test]
 fn exact_modal_steps_are_closer_to_the_converged_solution() {
     // The converged solution: the finite-element bridge at 80 steps per millisecond.
-    let reference = pitch_and_deflection(&Fmu::in_init("converged"), 1.25e-5);
+    let reference = pitch_and_deflection(&newmark("converged"), 1.25e-5);
     let newmark = modal("modal_newmark", ALL_MODES);
     let newmark = relative_errors(&pitch_and_deflection(&newmark, 1e-3), &reference);
     let exact = modal("modal_exact", ALL_MODES);
     exact.ok(exact.set_string("solver.modalIntegration", "exact"));
     let exact = relative_errors(&pitch_and_deflection(&exact, 1e-3), &reference);
+    // The default ("auto"): the finite-element bridge in all its modes, stepped exactly.
+    let default = relative_errors(
+        &pitch_and_deflection(&Fmu::in_init("default"), 1e-3),
+        &reference,
+    );
+    assert_eq!(
+        default, exact,
+        "the default steps example 2 in all its modes exactly"
+    );
     // The accuracy targets at 1 ms (docs/validation.md, section 5a): pitch within 0.2 %,
     // deck deflection within 0.5 % pointwise.
     assert!(

@@ -242,8 +242,19 @@ fn a_slot_build_with_every_slot_empty_is_refused_by_name() {
 /// (src/model/params.rs, `simulation_err`).
 #[test]
 fn a_singular_bridge_matrix_names_the_bridge_variables() {
+    // By default the bridge's modes are solved first (solver.modalIntegration = "auto").
     let f = Fmu::in_init("regression_singular");
     f.ok(f.set_real("bridge.pierHeight", 6.3e-322));
+    let status = f.exit_init();
+    refused_naming(
+        &f,
+        status,
+        &["not positive definite", "bridge.pierHeight", "pier.I"],
+    );
+    // Newmark's rule on the finite-element bridge factorizes its effective matrix.
+    let f = Fmu::in_init("regression_singular_newmark");
+    f.ok(f.set_real("bridge.pierHeight", 6.3e-322));
+    f.ok(f.set_string("solver.modalIntegration", "newmark"));
     let status = f.exit_init();
     refused_naming(
         &f,

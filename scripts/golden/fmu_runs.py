@@ -6,9 +6,10 @@ the restructure) by scripts/golden/make_baseline.sh, which calls
 
     python fmu_runs.py --fmu VehicleBridge.fmu --out tests/golden
 
-Check of another FMU against it (exit status 1 on any failure):
+Check of another FMU against it (exit status 1 on any failure), by the baseline's rule:
 
-    python fmu_runs.py --fmu dist/VehicleBridge.fmu --check tests/golden
+    python fmu_runs.py --fmu dist/VehicleBridge.fmu --check tests/golden \
+        --set solver.modalIntegration=newmark
 
 Self-contained on purpose (fmpy, numpy and the standard library only; nothing from scripts/):
 the runs must stay the same whatever later happens to scripts/vbi.
@@ -282,8 +283,8 @@ class Instance:
         self.fmu.freeInstance()
 
 
-def apply_perturbation(run, model: Model, perturb: dict) -> dict:
-    params = dict(run.parameters)
+def apply_perturbation(run, model: Model, perturb: dict, settings: dict | None = None) -> dict:
+    params = {**run.parameters, **(settings or {})}
     for name, factor in perturb.items():
         params[name] = float(params.get(name, model.start(name))) * factor
     return params
@@ -371,9 +372,11 @@ def simulate_steps(run: StepListRun, model: Model, params: dict) -> list[list[fl
     return rows
 
 
-def simulate(run, model: Model, perturb: dict | None = None) -> tuple[list[str], np.ndarray]:
-    """All communication points of `run`: (names, rows), names = time, a0, outputs."""
-    params = apply_perturbation(run, model, perturb or {})
+def simulate(run, model: Model, perturb: dict | None = None,
+             settings: dict | None = None) -> tuple[list[str], np.ndarray]:
+    """All communication points of `run`: (names, rows), names = time, a0, outputs; `settings`
+    are start values set in every run (over the run's own)."""
+    params = apply_perturbation(run, model, perturb or {}, settings)
     if isinstance(run, ScenarioRun):
         rows = simulate_scenario(run, model, params)
     else:
@@ -482,7 +485,11 @@ def main(argv: list[str]) -> int:
                     help="multiply a parameter's value by FACTOR in every run (to see --check "
                          "fail)")
     ap.add_argument("--only", action="append", default=[], help="run only these runs")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="a start value set in every run, as text (a String parameter of a later "
+                         "FMU, e.g. solver.modalIntegration=newmark: the baseline's scheme)")
     args = ap.parse_args(argv)
+    settings = dict(item.split("=", 1) for item in args.set)
 
     golden = args.out or args.check
     scenario_dir = args.scenarios or (golden / "scenarios")
@@ -497,7 +504,7 @@ def main(argv: list[str]) -> int:
     n_fail = 0
     try:
         for run in runs:
-            names, rows = simulate(run, model, perturb)
+            names, rows = simulate(run, model, perturb, settings)
             if not np.all(np.isfinite(rows)):
                 raise RuntimeError(f"{run.name}: non-finite outputs")
             table = kept(rows)

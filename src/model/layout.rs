@@ -599,9 +599,9 @@ pub static BRIDGE_MODEL_ROWS: &[GlobalRow] = &[
         Global::SolverModalIntegration,
         "solver.modalIntegration",
         VarType::String,
-        Start::String("newmark"),
+        Start::String("auto"),
         None,
-        "Modal bridge: how its modes are stepped, \"newmark\" (as the finite-element bridge) or \"exact\" (each mode with omega*dt <= 1 by its exact response to a load linear over the step: no period error)",
+        "How the bridge is stepped in time: \"newmark\" (the paper's scheme), \"exact\" (in its modes, each with omega*dt <= 1 by its exact response to a load linear over the step: no period error; a finite-element bridge of at most 500 free DOFs in all its modes) or \"auto\" (exact where the modes are at hand: a modal bridge, or a finite-element one of at most 500 free DOFs)",
     )
     .names(Param::ModeIntegration)
     .reads_with_bridge_model(),

@@ -19,8 +19,9 @@ use super::values::Values;
 use super::variables::Start;
 use super::vehicle_file::{self, MAX_VEHICLE_FILE_BYTES};
 use std::path::Path;
-use vbi_physics::config::{ModeIntegration, MAX_MODES};
+use vbi_physics::config::{ModeIntegration, EVERY_MODE_UP_TO, MAX_MODES};
 use vbi_physics::error::RoadField;
+use vbi_physics::mesh::Mesh;
 use vbi_physics::vehicle::KindParams;
 use vbi_physics::Iso8608;
 use vbi_physics::{
@@ -249,27 +250,43 @@ fn bridge_model(layout: &Layout, values: &Values) -> Result<BridgeModel, ModelEr
     }
 }
 
-/// How a modal bridge's modes are stepped, from `solver.modalIntegration`.
-fn mode_integration(
-    layout: &Layout,
-    values: &Values,
-    model: BridgeModel,
-) -> Result<ModeIntegration, ModelError> {
+/// How the bridge is stepped in time, from `solver.modalIntegration` (the bridge's size, which
+/// "exact" on a finite-element bridge depends on, is checked when it is built).
+fn mode_integration(layout: &Layout, values: &Values) -> Result<ModeIntegration, ModelError> {
     let (at, name) = global_row(layout, Global::SolverModalIntegration);
-    match (values.string_at(at), model) {
-        ("newmark", _) => Ok(ModeIntegration::Newmark),
-        ("exact", BridgeModel::Modal(_)) => Ok(ModeIntegration::Exact),
-        ("exact", BridgeModel::FiniteElement) => Err(param_err(
-            name,
-            "\"exact\"",
-            "\"newmark\" when solver.bridge is \"fe\" (\"exact\" steps a modal bridge's modes)",
-        )),
-        (other, _) => Err(param_err(
+    match values.string_at(at) {
+        "auto" => Ok(ModeIntegration::Auto),
+        "newmark" => Ok(ModeIntegration::Newmark),
+        "exact" => Ok(ModeIntegration::Exact),
+        other => Err(param_err(
             name,
             format!("\"{other}\""),
-            "\"newmark\" or \"exact\"",
+            "\"auto\", \"newmark\" or \"exact\"",
         )),
     }
+}
+
+/// "exact" on a finite-element bridge steps it in all its modes, which the core allows up to
+/// [`EVERY_MODE_UP_TO`] free DOFs: checked here (on a valid bridge) to name the DOF count.
+fn check_every_mode(layout: &Layout, cfg: &SimulationConfig) -> Result<(), ModelError> {
+    if cfg.mode_integration != ModeIntegration::Exact
+        || cfg.bridge_model != BridgeModel::FiniteElement
+    {
+        return Ok(());
+    }
+    let n_free = Mesh::viaduct(&cfg.bridge).n_free;
+    if n_free <= EVERY_MODE_UP_TO {
+        return Ok(());
+    }
+    let (_, name) = global_row(layout, Global::SolverModalIntegration);
+    Err(param_err(
+        name,
+        "\"exact\"",
+        &format!(
+            "\"newmark\" or \"auto\" on this finite-element bridge of {n_free} free DOFs \
+             (\"exact\" steps it in all its modes, at most {EVERY_MODE_UP_TO} DOFs)"
+        ),
+    ))
 }
 
 fn road(
@@ -529,7 +546,7 @@ pub fn build_config_for(
         ));
     }
     cfg.bridge_model = bridge_model(layout, values)?;
-    cfg.mode_integration = mode_integration(layout, values, cfg.bridge_model)?;
+    cfg.mode_integration = mode_integration(layout, values)?;
     cfg.validate().map_err(|e| match file_key(&e) {
         // A vehicle from a file: its parameters have no variables; the file's key is named.
         Some((v, key, value, allowed)) if file_of[slot_of[v].unwrap_or(0)].is_some() => {
@@ -546,6 +563,7 @@ pub fn build_config_for(
         }
         _ => physics_err(layout, &slot_of, e),
     })?;
+    check_every_mode(layout, &cfg)?;
     check_sensors(layout, values, cfg.bridge.deck_length())?;
     cfg.roughness = road(layout, values, resources, &cfg)?;
     let mut vehicle_of = vec![None; slots];
@@ -565,10 +583,19 @@ mod tests {
     use super::super::variables::Vr;
     use super::*;
 
+    /// The paper's example 2 as the FMU steps it by default: in the bridge's modes where they
+    /// are at hand (`solver.modalIntegration = "auto"`); the core's default is Newmark's rule.
+    fn fmu_default() -> SimulationConfig {
+        SimulationConfig {
+            mode_integration: ModeIntegration::Auto,
+            ..SimulationConfig::paper_example2()
+        }
+    }
+
     #[test]
     fn defaults_are_the_paper_example() {
         let cfg = build_config(&Values::defaults(), None).unwrap();
-        assert_eq!(cfg, SimulationConfig::paper_example2());
+        assert_eq!(cfg, fmu_default());
     }
 
     #[test]
@@ -599,7 +626,7 @@ mod tests {
         let layout = &shared(Build::with_slots(3, 4, 4)).unwrap();
         let values = Values::for_layout(layout);
         let (cfg, slots) = build_config_for(layout, &values, None).unwrap();
-        assert_eq!(cfg, SimulationConfig::paper_example2());
+        assert_eq!(cfg, fmu_default());
         assert_eq!(slots, [Some(0), None, None]);
     }
 

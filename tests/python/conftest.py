@@ -72,13 +72,14 @@ def model(fmu_path, unzipdir) -> Model:
 
 @pytest.fixture(scope="session")
 def run_case(unzipdir, model_description):
-    """run_case(name) -> fmpy result of the validation case `name` (simulated once)."""
+    """run_case(name, rule="auto") -> fmpy result of the validation case `name` (simulated once
+    per rule), its bridge stepped by solver.modalIntegration = rule."""
     cache: dict = {}
 
-    def run(name: str):
-        if name not in cache:
+    def run(name: str, rule: str = "auto"):
+        if (name, rule) not in cache:
             case = vbi_cases.CASES[name]
-            cache[name] = simulate_fmu(
+            cache[name, rule] = simulate_fmu(
                 unzipdir,
                 model_description=model_description,
                 fmi_type="CoSimulation",
@@ -86,8 +87,8 @@ def run_case(unzipdir, model_description):
                 stop_time=case.t_end,
                 input=case.input_table(),
                 output_interval=OUTPUT_INTERVAL,
-                start_values=case.start_values(),
+                start_values={**case.start_values(), "solver.modalIntegration": rule},
             )
-        return cache[name]
+        return cache[name, rule]
 
     return run

@@ -1,5 +1,7 @@
 """The FMU against reference_fe.py, an independent dense NumPy implementation of the contract's
-FE scheme written from the contract alone (same mesh, Newmark constants and dt).
+FE scheme written from the contract alone (same mesh, Newmark constants and dt): the FMU with
+solver.modalIntegration = "newmark", the paper's scheme (the default steps the bridge's modes
+exactly; test_exact_default.py checks it against the converged solution).
 
 The two implementations may legitimately differ in details the contract leaves open (how the
 initial acceleration is formed, at which instant of a step a wheel's continuity offset is taken
@@ -35,7 +37,7 @@ def _moving_average(y):
 @pytest.mark.parametrize("name", ["ex1_case1", "ex2_case3"])
 def test_fmu_matches_independent_reference(run_case, name):
     case = vbi_cases.CASES[name]
-    fmu = run_case(name)
+    fmu = run_case(name, "newmark")  # the scheme the reference implements
     ref = _reference(name)
     n = min(len(fmu), len(ref["time"]))
     # the FMU's last step is shortened to t_end; compare the common 1 ms grid

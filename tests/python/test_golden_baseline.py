@@ -1,6 +1,7 @@
-"""The restructure's acceptance check: the default FMU, the paper cases through the physics,
-the semi-theoretical reference and the Fryba runs give the results of the pre-restructure code
-(commit 6d2e968, tests/golden/README.md): per channel, max |new - old| <= 1e-9 * max |old|.
+"""The restructure's acceptance check: the FMU by Newmark's rule (the scheme of the baseline),
+the paper cases through the physics, the semi-theoretical reference and the Fryba runs give the
+results of the pre-restructure code (commit 6d2e968, tests/golden/README.md): per channel,
+max |new - old| <= 1e-9 * max |old|.
 
 Both checks run the project's own comparison scripts in scripts/golden/ (the same rule the
 baseline was checked with), as subprocesses: the FMU runs re-simulated with the session's FMU,
@@ -18,9 +19,12 @@ GOLDEN = ROOT / "tests" / "golden"
 
 
 def test_fmu_outputs_match_the_pre_restructure_baseline(fmu_path):
+    """By Newmark's rule, the baseline's scheme (the default "auto" steps the paper's bridges in
+    their modes: docs/validation.md gives how far each channel moved from this baseline)."""
     run = subprocess.run(
         [sys.executable, str(ROOT / "scripts" / "golden" / "fmu_runs.py"),
-         "--fmu", str(fmu_path), "--check", str(GOLDEN)],
+         "--fmu", str(fmu_path), "--check", str(GOLDEN),
+         "--set", "solver.modalIntegration=newmark"],
         cwd=ROOT, capture_output=True, text=True)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
     assert "12 of 12 runs pass" in run.stdout, run.stdout[-2000:]

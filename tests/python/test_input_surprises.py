@@ -149,14 +149,14 @@ def test_coarse_output_interval_is_warned_and_not_labelled_filtered(tmp_path, ca
     assert label == "20 ms centred moving average" and np.max(np.abs(y[20:-20])) < 0.01
 
 
-@pytest.mark.parametrize("gd, averaged, raw", [(0.0, False, False), (1e-6, False, True),
+@pytest.mark.parametrize("gd, averaged, raw", [(0.0, False, False), (1e-6, True, True),
                                                (64e-6, True, True)])
 def test_impossible_contact_forces_are_warned(tmp_path, capsys, fmu_path, gd, averaged, raw):
     """10: on a rough road the penalty springs pull the wheels down (a tyre cannot pull) with
     forces far beyond the static 98.1 kN: warned, per axle, with the time and the value. On the
-    docs' very smooth road (Gd = 1e-6 m3) the raw samples ring by about 15 MN (the 20 ms
-    average stays within 0 .. 3 x static once its window is whole); on an ISO 8608 class B road
-    (Gd = 64e-6 m3) the average goes out of range too. On the smooth road: no warning."""
+    docs' very smooth road (Gd = 1e-6 m3) the raw samples ring by about 17 MN and the 20 ms
+    average leaves 0 .. 3 x static too (by -515 kN at worst, docs/model.md); on an ISO 8608
+    class B road (Gd = 64e-6 m3) by MN. On the smooth road: no warning."""
     text = (f'name = "road"\n[parameters]\n"road.Gd" = {gd!r}\n"vehicle.v0" = 30.0\n'
             + END + '[stop]\ntime = 1.0\n')
     rc, _, err = simulate(tmp_path, capsys, text, fmu_path)

@@ -126,7 +126,8 @@ def test_daf_within_physical_bounds(braking_rows):
         assert 0.95 <= r["DAF_w"] <= 1 + alpha, r
         assert 1.0 < r["DAF_V"] < 2.0, r
         if r["x_brake"] == 0.0:
-            assert r["u_before"] == 0.0
+            # At rest: zero, to the rounding of the bridge's modal coordinates.
+            assert r["u_before"] <= 1e-12 * r["static_u"], r
         assert 1.0 < r["DAF_u"] <= 2.0 + r["u_before"] / r["static_u"], r
 
 

@@ -131,9 +131,49 @@ pub enum ModeIntegration {
     Newmark,
     /// Each mode the step resolves (ω·dt ≤ [`EXACT_MODE_LIMIT`]) by its exact response to a
     /// load linear over the step, the others by Newmark's rule (`"exact"`): no period error
-    /// in the resolved modes ([`crate::modal_exact`]).
+    /// in the resolved modes ([`crate::modal_exact`]). A finite-element bridge (of at most
+    /// [`EVERY_MODE_UP_TO`] free DOFs) is then stepped in all its modes: the same model in
+    /// other coordinates.
     Exact,
+    /// [`Exact`](Self::Exact) where the bridge's modes are at hand, a modal bridge or a
+    /// finite-element one of at most [`EVERY_MODE_UP_TO`] free DOFs on the low-rank path;
+    /// Newmark's rule otherwise (`"auto"`, the FMU's default).
+    Auto,
 }
+
+impl ModeIntegration {
+    /// Whether a finite-element bridge of `n_free` DOFs, solved on `path`, is stepped in all
+    /// its modes; [`Exact`](Self::Exact) on a larger bridge is an error.
+    pub fn steps_every_mode(self, n_free: usize, path: SolvePath) -> Result<bool, PhysicsError> {
+        let at_hand = n_free <= EVERY_MODE_UP_TO && path == SolvePath::LowRank;
+        match self {
+            ModeIntegration::Newmark => Ok(false),
+            ModeIntegration::Auto => Ok(at_hand),
+            ModeIntegration::Exact if at_hand => Ok(true),
+            ModeIntegration::Exact => Err(out_of_range(
+                Param::ModeIntegration,
+                n_free as f64,
+                "\"newmark\" or \"auto\" for a finite-element bridge of more than 500 free DOFs (\"exact\" steps it in all its modes)",
+            )),
+        }
+    }
+
+    /// The rule itself, `Auto` resolved for a bridge whose modes are (`true`) or are not at
+    /// hand.
+    pub fn resolved(self, modes_at_hand: bool) -> ModeIntegration {
+        match self {
+            ModeIntegration::Auto if modes_at_hand => ModeIntegration::Exact,
+            ModeIntegration::Auto => ModeIntegration::Newmark,
+            other => other,
+        }
+    }
+}
+
+/// The largest finite-element bridge (free DOFs) that [`ModeIntegration::Exact`] steps in all
+/// its modes: the FMU's initialization, their dense eigensolve included, takes 38 ms at 471 DOFs
+/// (against 1.8 ms at example 2's 93) and the mode shapes 2 MB at this size (docs/model.md);
+/// larger bridges are stepped by Newmark's rule, or as a modal bridge.
+pub const EVERY_MODE_UP_TO: usize = 500;
 
 /// The largest ω·dt of a mode that [`ModeIntegration::Exact`] steps exactly: at least 2π
 /// steps per period. Above it the step no longer follows the mode; stepped exactly, a mode
@@ -169,7 +209,8 @@ pub struct SimulationConfig {
     pub bridge_solve: BridgeSolve,
     /// The bridge in its finite-element DOFs (default) or in modal coordinates.
     pub bridge_model: BridgeModel,
-    /// How a modal bridge's modes are stepped (Newmark by default).
+    /// How the bridge is stepped in time: Newmark's rule (the default here, the paper's
+    /// scheme), or each of its modes exactly (see [`ModeIntegration`]).
     pub mode_integration: ModeIntegration,
 }
 
@@ -260,13 +301,12 @@ impl SimulationConfig {
                 positive_max(Param::MaxFrequency, f, 1e9)?
             }
         }
-        if self.mode_integration == ModeIntegration::Exact
-            && self.bridge_model == BridgeModel::FiniteElement
+        if self.mode_integration == ModeIntegration::Exact && self.solve_path != SolvePath::LowRank
         {
             return Err(out_of_range(
                 Param::ModeIntegration,
                 1.0,
-                "\"newmark\" for the finite-element bridge (\"exact\" steps a modal bridge's modes)",
+                "\"newmark\" or \"auto\" with the monolithic solve path (\"exact\" steps the bridge's modes)",
             ));
         }
         if self.bridge_model != BridgeModel::FiniteElement && self.solve_path != SolvePath::LowRank

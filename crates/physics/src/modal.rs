@@ -180,13 +180,8 @@ impl ModalBasis {
         self.row(dof).iter().zip(q).map(|(p, q)| p * q).sum()
     }
 
-    /// Four sets of modal coordinates side by side (see [`ModalBasis::values`]).
-    pub fn interleave(sets: [&[f64]; 4]) -> Vec<[f64; 4]> {
-        (0..sets[0].len()).map(|i| sets.map(|set| set[i])).collect()
-    }
-
     /// DOF `dof`'s value for each of four sets of modal coordinates (displacement, velocity,
-    /// acceleration, ...), interleaved by [`ModalBasis::interleave`]: one pass over its row
+    /// acceleration, ...), side by side per mode (`sets[i]` holds mode i's four): one pass over its row
     /// of Φ, where each mode's entry scales the four sets at once (a vector operation) and
     /// four modes are summed apart, so no sum waits on the one before.
     pub fn values(&self, dof: usize, sets: &[[f64; 4]]) -> [f64; 4] {

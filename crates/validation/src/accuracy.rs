@@ -135,8 +135,11 @@ impl Variant {
         Variant::ALL.into_iter().find(|v| v.name() == name)
     }
 
-    /// Applies the variant to a case's configuration.
+    /// Applies the variant to a case's configuration: each is stepped by Newmark's rule (the
+    /// paper's scheme, whose causes of error the study separates) but
+    /// [`ModalExact`](Variant::ModalExact), which is the FMU's default on the paper's bridges.
     pub fn adjust(self, config: &mut SimulationConfig) {
+        config.mode_integration = ModeIntegration::Newmark;
         match self {
             Variant::Paper | Variant::Steady => {}
             Variant::Soft => {

@@ -340,7 +340,13 @@ mod tests {
     #[test]
     fn no_start_values_give_the_fmu_defaults() {
         let (config, sensors) = set(&[]).unwrap();
-        assert_eq!(config, SimulationConfig::paper_example2());
+        // The FMU steps the bridge in its modes where they are at hand ("auto"); the core's
+        // default is Newmark's rule.
+        let fmu_default = SimulationConfig {
+            mode_integration: vbi_physics::ModeIntegration::Auto,
+            ..SimulationConfig::paper_example2()
+        };
+        assert_eq!(config, fmu_default);
         assert_eq!(sensors, vec![20.0, 60.0, 100.0, 120.0]);
     }
 

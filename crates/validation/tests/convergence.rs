@@ -11,7 +11,7 @@
 //! - in the mesh: the midspan response of the paper's example 2 (case 1) under element
 //!   refinement, against 48 elements per span.
 use vbi_physics::mesh::{BeamSupports, Mesh};
-use vbi_physics::{AccelerationInput, Section, Simulation, SimulationConfig};
+use vbi_physics::{AccelerationInput, ModeIntegration, Section, Simulation, SimulationConfig};
 use vbi_validation::cases::PaperCase;
 
 /// Midspan deflection, body vertical displacement, pitch and longitudinal displacement at
@@ -74,6 +74,11 @@ fn midspan_peak(elements_per_span: usize) -> f64 {
     let mut config = case.config();
     config.bridge.elements_per_span = elements_per_span;
     config.dt = 2.5e-4;
+    // Newmark's rule, with which the figures below were measured. With the FMU's default
+    // (every mode stepped exactly) the 6, 12 and 24-element peaks differ from the 48-element
+    // one by 5.8e-4, 1.8e-4 and 9.2e-5: the finer two at the level of the peak's sampling on
+    // the 0.25 ms grid, which the ratio below does not resolve.
+    config.mode_integration = ModeIntegration::Newmark;
     let mut sim = Simulation::new(config).unwrap();
     let mut peak = 0.0_f64;
     let steps = (case.end_time() / 2.5e-4).round() as usize;

@@ -27,7 +27,7 @@ pub use contact::{shape_at, ContactShape, ContactSpec};
 pub use low_rank::ColumnCache;
 
 use super::assembly::BridgeMatrices;
-use super::config::{BridgeModel, SimulationConfig};
+use super::config::{BridgeModel, ModeSelection, SimulationConfig};
 use super::damping::{natural_frequencies, Rayleigh};
 use super::error::PhysicsError;
 use super::kinematics::{effective_acceleration, AveragedMotion};
@@ -243,9 +243,19 @@ impl Simulation {
         }
         let mut counters = Counters::default();
         let modal = match config.bridge_model {
-            BridgeModel::FiniteElement => None,
+            BridgeModel::FiniteElement => {
+                let n_free = bridge.stiffness.n();
+                let every_mode = config
+                    .mode_integration
+                    .steps_every_mode(n_free, config.solve_path)?;
+                every_mode
+                    .then(|| ModalBasis::new(&bridge, ModeSelection::Count(n_free)))
+                    .transpose()?
+            }
             BridgeModel::Modal(selection) => Some(ModalBasis::new(&bridge, selection)?),
         };
+        let mut config = config;
+        config.mode_integration = config.mode_integration.resolved(modal.is_some());
         let model = Model {
             config,
             mesh,

@@ -5,11 +5,9 @@ use super::Simulation;
 use crate::assembly::element_matrices;
 use crate::element::wheel::{hermite, hermite_second_derivative, linear};
 use crate::mesh::{THETA, U, W};
-use crate::modal::ModalBasis;
 use crate::outputs::{DeckResponse, Kin, PierBaseForces};
 use crate::vehicle::VehicleView;
 use nalgebra::SVector;
-use std::collections::BTreeMap;
 
 impl Simulation {
     /// The response of vehicle `k` (panics if `k` is out of range): a view that reads the
@@ -93,18 +91,37 @@ impl Simulation {
             loads,
             modal,
             values,
+            read,
         } = &mut *readout;
-        let loads = loads.get_or_insert_with(|| self.deck_loads());
-        let modal = modal.get_or_insert_with(|| {
-            let modal_static = basis.static_modal_response(loads);
-            ModalBasis::interleave([&q.d, &q.v, &q.a, &modal_static])
-        });
+        // Every mode kept: Φ Ω⁻² Φᵀ is K⁻¹, and the static correction is zero.
+        let complete = basis.modes() == self.model.mesh.n_free;
+        let loads: &[_] = if complete {
+            &[]
+        } else {
+            loads.get_or_insert_with(|| self.deck_loads())
+        };
+        if modal.is_empty() {
+            let modal_static = if complete {
+                Vec::new()
+            } else {
+                basis.static_modal_response(loads)
+            };
+            let modal_static = |i: usize| modal_static.get(i).copied().unwrap_or(0.0);
+            modal.extend((0..basis.modes()).map(|i| [q.d[i], q.v[i], q.a[i], modal_static(i)]));
+            values.resize(self.model.mesh.n_free, None);
+        }
         dofs.map(|d| {
             d.map_or(Kin::default(), |d| {
-                *values.entry(d).or_insert_with(|| {
+                *values[d].get_or_insert_with(|| {
+                    read.push(d);
                     let [dis, vel, acc, modal_static] = basis.values(d, modal);
+                    let correction = if complete {
+                        0.0
+                    } else {
+                        basis.static_response(d, loads) - modal_static
+                    };
                     Kin {
-                        d: dis + basis.static_response(d, loads) - modal_static,
+                        d: dis + correction,
                         v: vel,
                         a: acc,
                     }
@@ -154,24 +171,24 @@ impl Simulation {
 
 /// What the outputs of a modal bridge have read of the current state: the wheel loads on the
 /// deck; the modal displacements, velocities, accelerations and the loads' static response
-/// in the kept modes, interleaved ([`ModalBasis::values`]); and per finite-element DOF its
-/// displacement (statically corrected), velocity and acceleration. Emptied whenever the state
-/// changes.
+/// in the kept modes, interleaved ([`ModalBasis::values`]; empty until read); and per
+/// finite-element DOF its displacement (statically corrected), velocity and acceleration, with
+/// the DOFs read so far. Emptied whenever the state changes; its buffers are kept.
 #[derive(Debug, Default)]
 pub(super) struct Readout {
     loads: Option<Vec<(ContactShape, f64)>>,
-    modal: Option<Vec<[f64; 4]>>,
-    // A B-tree, not a HashMap: std's HashMap seeds its hasher from a thread-local, which
-    // in a dlopen'ed library is a dynamic TLS block that outlives the instance
-    // (scripts/leak_check.sh counts it).
-    values: BTreeMap<usize, Kin>,
+    modal: Vec<[f64; 4]>,
+    values: Vec<Option<Kin>>,
+    read: Vec<usize>,
 }
 
 impl Readout {
     /// Forgets what was read (the state changed).
     pub(super) fn clear(&mut self) {
         self.loads = None;
-        self.modal = None;
-        self.values.clear();
+        self.modal.clear();
+        for d in self.read.drain(..) {
+            self.values[d] = None;
+        }
     }
 }

@@ -234,6 +234,8 @@ fn physics_case(case: PaperCase, out: &Path) {
     let dt = 1e-3;
     let mut config: SimulationConfig = case.config();
     config.dt = dt;
+    // The baseline's scheme: Newmark's rule (the FMU's default now steps the modes exactly).
+    config.mode_integration = vbi_physics::ModeIntegration::Newmark;
     let channels = Channels::new(&case.sensors());
     let mut sim = Simulation::new(config).unwrap();
     let mut text = String::from("time");

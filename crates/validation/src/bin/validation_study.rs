@@ -5,14 +5,18 @@
 //! scheme's own dt convergence.
 //!
 //! ```text
-//! validation_study [--semi-dt 2e-5] [--case ex2-1] [--fe-dts 1e-3,5e-4] [--quick] [--out-dir out/validation]
+//! validation_study [--semi-dt 2e-5] [--case ex2-1] [--fe-dts 1e-3,5e-4] [--quick]
+//!                  [--rule auto|newmark|exact] [--out-dir out/validation]
 //! ```
+//! `--rule` is the FE scheme's `solver.modalIntegration` (default `auto`, the FMU's: the
+//! paper's bridges in all their modes, stepped exactly; `newmark` is the paper's scheme).
 //! Writes one CSV of sampled channels per run and `summary.csv` (case, run, channel,
 //! difference relative to the channel's peak), and prints the summary.
 use std::fmt::Write as _;
 
+use vbi_physics::ModeIntegration;
 use vbi_validation::cases::PaperCase;
-use vbi_validation::study::{relative_differences, run_fe, run_semi, write_series, Series};
+use vbi_validation::study::{relative_differences, run_fe_with, run_semi, write_series, Series};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -36,6 +40,26 @@ fn main() {
         .split(',')
         .filter_map(|d| d.parse().ok())
         .collect();
+    let rule = match arg("--rule", "auto").as_str() {
+        "auto" => ModeIntegration::Auto,
+        "newmark" => ModeIntegration::Newmark,
+        "exact" => ModeIntegration::Exact,
+        other => {
+            eprintln!("validation_study: --rule {other}: auto, newmark or exact");
+            std::process::exit(2);
+        }
+    };
+    let run_fe = |case: PaperCase, elements_per_span: usize, dt: f64| {
+        run_fe_with(
+            case,
+            dt,
+            |config| {
+                config.bridge.elements_per_span = elements_per_span;
+                config.mode_integration = rule;
+            },
+            |t| case.acceleration_at(t),
+        )
+    };
     let mut summary = String::from("case,run,channel,relative_difference\n");
     for case in PaperCase::ALL
         .into_iter()
