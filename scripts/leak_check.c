@@ -2,8 +2,11 @@
  * get + serialize + deserialize + set FMU state / free, against the real shared library.
  * Usage: leak_check LIB GUID N [nSpans elementsPerSpan keep]  (the last three: memory per instance)
  * Environment: LEAK_RESOURCES, the fmuResourceLocation URI (a folder with a build.toml: a slot
- * build); LEAK_VRS="A0,X", the value references of its input a0 and an output (default 49,50:
- * the default FMU's a0 and vehicle.x).
+ * build); LEAK_VRS="A0,X,RULE", the value references of its input a0, an output and
+ * solver.modalIntegration (default 49,50,92: the default FMU's a0, vehicle.x and rule). Nine
+ * cycles in ten set the rule to "newmark" (the finite-element bridge by Newmark's rule), the
+ * tenth keeps the default "auto" (the bridge's modes, from a dense eigensolve that valgrind runs
+ * some 40 times slower): both paths, each many times.
  * The FMI 2.0 types and function types come from tests/c/fmi2_abi.h, generated from the
  * crate's declarations (compile with -Itests/c). */
 #include <stdarg.h>
@@ -22,7 +25,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 /* The functions used, resolved with dlsym into pointers of the header's function types. */
 #define FUNCTIONS(X) X(fmi2Instantiate) X(fmi2FreeInstance) X(fmi2SetupExperiment) \
     X(fmi2EnterInitializationMode) X(fmi2ExitInitializationMode) X(fmi2DoStep) X(fmi2SetReal) \
-    X(fmi2SetInteger) X(fmi2GetReal) X(fmi2GetFMUstate) X(fmi2SetFMUstate) X(fmi2FreeFMUstate) \
+    X(fmi2SetInteger) X(fmi2SetString) X(fmi2GetReal) X(fmi2GetFMUstate) X(fmi2SetFMUstate) X(fmi2FreeFMUstate) \
     X(fmi2SerializedFMUstateSize) X(fmi2SerializeFMUstate) X(fmi2DeSerializeFMUstate)
 #define DECLARE(name) static name##TYPE *p_##name;
 FUNCTIONS(DECLARE)
@@ -68,12 +71,15 @@ int main(int argc, char **argv) {
         free(all);
         return 0;
     }
-    fmi2ValueReference vrs[2] = { 49, 50 }; /* a0, vehicle.x (value reference = row of src/model/variables.rs) */
+    /* a0, vehicle.x, solver.modalIntegration (value reference = row of src/model/variables.rs) */
+    fmi2ValueReference vrs[2] = { 49, 50 }, vr_rule = 92;
     const char *resources = getenv("LEAK_RESOURCES"), *pair = getenv("LEAK_VRS");
-    if (pair && sscanf(pair, "%u,%u", &vrs[0], &vrs[1]) != 2) { fprintf(stderr, "LEAK_VRS: A0,X\n"); return 2; }
+    if (pair && sscanf(pair, "%u,%u,%u", &vrs[0], &vrs[1], &vr_rule) != 3) { fprintf(stderr, "LEAK_VRS: A0,X,RULE\n"); return 2; }
+    fmi2String newmark = "newmark";
     for (long i = 0; i < n; i++) {
         fmi2Component c = p_fmi2Instantiate("leak", fmi2CoSimulation, guid, resources, &cb, fmi2False, fmi2False);
         if (!c) { fprintf(stderr, "instantiate failed\n"); return 2; }
+        if (i % 10 != 0) CHECK(p_fmi2SetString(c, &vr_rule, 1, &newmark));
         CHECK(p_fmi2SetupExperiment(c, 0, 0, 0, 0, 0));
         CHECK(p_fmi2EnterInitializationMode(c));
         CHECK(p_fmi2ExitInitializationMode(c));
