@@ -513,17 +513,14 @@ fn main() {
         .position(|a| a == "--path")
         .and_then(|i| args.get(i + 1))
         .map(|p| p.to_ascii_lowercase());
-    let rule = match args
+    let rule = args
         .iter()
         .position(|a| a == "--rule")
         .and_then(|i| args.get(i + 1))
-        .map(String::as_str)
-    {
-        None | Some("newmark") => ModeIntegration::Newmark,
-        Some("auto") => ModeIntegration::Auto,
-        Some("exact") => ModeIntegration::Exact,
-        Some(other) => panic!("--rule {other}: newmark, auto or exact"),
-    };
+        .map_or(ModeIntegration::Newmark, |name| {
+            ModeIntegration::from_name(name)
+                .unwrap_or_else(|| panic!("--rule {name}: newmark, auto or exact"))
+        });
     RULE.set(rule).expect("set once");
     let keep_path = |p: SolvePath| {
         only_path

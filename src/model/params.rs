@@ -254,20 +254,19 @@ fn bridge_model(layout: &Layout, values: &Values) -> Result<BridgeModel, ModelEr
 /// "exact" on a finite-element bridge depends on, is checked when it is built).
 fn mode_integration(layout: &Layout, values: &Values) -> Result<ModeIntegration, ModelError> {
     let (at, name) = global_row(layout, Global::SolverModalIntegration);
-    match values.string_at(at) {
-        "auto" => Ok(ModeIntegration::Auto),
-        "newmark" => Ok(ModeIntegration::Newmark),
-        "exact" => Ok(ModeIntegration::Exact),
-        other => Err(param_err(
+    let text = values.string_at(at);
+    ModeIntegration::from_name(text).ok_or_else(|| {
+        param_err(
             name,
-            format!("\"{other}\""),
+            format!("\"{text}\""),
             "\"auto\", \"newmark\" or \"exact\"",
-        )),
-    }
+        )
+    })
 }
 
 /// "exact" on a finite-element bridge steps it in all its modes, which the core allows up to
-/// [`EVERY_MODE_UP_TO`] free DOFs: checked here (on a valid bridge) to name the DOF count.
+/// [`EVERY_MODE_UP_TO`] free DOFs (`ModeIntegration::steps_every_mode`, when the simulation is
+/// built): asked here, on a valid bridge, so that the message names the DOF count.
 fn check_every_mode(layout: &Layout, cfg: &SimulationConfig) -> Result<(), ModelError> {
     if cfg.mode_integration != ModeIntegration::Exact
         || cfg.bridge_model != BridgeModel::FiniteElement
@@ -275,7 +274,11 @@ fn check_every_mode(layout: &Layout, cfg: &SimulationConfig) -> Result<(), Model
         return Ok(());
     }
     let n_free = Mesh::viaduct(&cfg.bridge).n_free;
-    if n_free <= EVERY_MODE_UP_TO {
+    if cfg
+        .mode_integration
+        .steps_every_mode(n_free, cfg.solve_path)
+        .is_ok()
+    {
         return Ok(());
     }
     let (_, name) = global_row(layout, Global::SolverModalIntegration);

@@ -142,6 +142,21 @@ pub enum ModeIntegration {
 }
 
 impl ModeIntegration {
+    /// Every rule with its name in the contract (`solver.modalIntegration`).
+    pub const NAMES: [(&'static str, ModeIntegration); 3] = [
+        ("auto", ModeIntegration::Auto),
+        ("newmark", ModeIntegration::Newmark),
+        ("exact", ModeIntegration::Exact),
+    ];
+
+    /// The rule named `name` ([`ModeIntegration::NAMES`]).
+    pub fn from_name(name: &str) -> Option<ModeIntegration> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, rule)| rule)
+    }
+
     /// Whether a finite-element bridge of `n_free` DOFs, solved on `path`, is stepped in all
     /// its modes; [`Exact`](Self::Exact) on a larger bridge is an error.
     pub fn steps_every_mode(self, n_free: usize, path: SolvePath) -> Result<bool, PhysicsError> {

@@ -101,12 +101,8 @@ impl Simulation {
             loads.get_or_insert_with(|| self.deck_loads())
         };
         if modal.is_empty() {
-            let modal_static = if complete {
-                Vec::new()
-            } else {
-                basis.static_modal_response(loads)
-            };
-            let modal_static = |i: usize| modal_static.get(i).copied().unwrap_or(0.0);
+            let statics = (!complete).then(|| basis.static_modal_response(loads));
+            let modal_static = |i: usize| statics.as_ref().map_or(0.0, |s| s[i]);
             modal.extend((0..basis.modes()).map(|i| [q.d[i], q.v[i], q.a[i], modal_static(i)]));
             values.resize(self.model.mesh.n_free, None);
         }

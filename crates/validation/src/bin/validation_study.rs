@@ -40,15 +40,11 @@ fn main() {
         .split(',')
         .filter_map(|d| d.parse().ok())
         .collect();
-    let rule = match arg("--rule", "auto").as_str() {
-        "auto" => ModeIntegration::Auto,
-        "newmark" => ModeIntegration::Newmark,
-        "exact" => ModeIntegration::Exact,
-        other => {
-            eprintln!("validation_study: --rule {other}: auto, newmark or exact");
-            std::process::exit(2);
-        }
-    };
+    let rule_name = arg("--rule", "auto");
+    let rule = ModeIntegration::from_name(&rule_name).unwrap_or_else(|| {
+        eprintln!("validation_study: --rule {rule_name}: auto, newmark or exact");
+        std::process::exit(2);
+    });
     let run_fe = |case: PaperCase, elements_per_span: usize, dt: f64| {
         run_fe_with(
             case,
