@@ -575,6 +575,12 @@ impl Instance {
     /// Continues from a snapshot (phase included), rebuilding the simulation first when the
     /// snapshot's parameters differ from those the current one was built from.
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), ModelError> {
+        // A state taken in the error phase may be that of a diverged step: it is restored as
+        // it was taken, for reading (the phase refuses steps); any other must be finite.
+        let install = |sim: &mut Simulation, state| match snap.phase {
+            Phase::Error => sim.restore_failed(state),
+            _ => sim.restore(state),
+        };
         match &snap.physics {
             Some(state) => {
                 let layout = &self.layout;
@@ -582,7 +588,7 @@ impl Instance {
                 match self.sim.as_mut() {
                     // Simulation::restore checks everything before it changes anything.
                     Some(sim) if reuse => {
-                        sim.restore(state)?;
+                        install(sim, state)?;
                         self.contact_watch.restart(sim);
                     }
                     _ => {
@@ -596,7 +602,7 @@ impl Instance {
                         let mut sim = Simulation::new(config).map_err(|e| {
                             simulation_err(&self.layout, &snap.values, &vehicle_of, e)
                         })?;
-                        sim.restore(state)?;
+                        install(&mut sim, state)?;
                         self.install(sim, snap.values.clone(), vehicle_of);
                     }
                 }

@@ -13,6 +13,8 @@
 //! displacement is linear in the end load with coefficient `b₁`, so a mode enters the coupled
 //! step as the trapezoidal rule's does, with `b₁` in place of `1/A`.
 
+use nalgebra::Matrix4;
+
 /// The coefficients of one mode's exact step (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExactStep {
@@ -35,37 +37,53 @@ pub struct ExactStep {
 }
 
 impl ExactStep {
-    /// The step `h` of a mode of circular frequency `omega` (> 0) and damping term
+    /// The step `h` of a mode of circular frequency `omega` (≥ 0) and damping term
     /// `two_zeta_omega` = 2ζω (≥ 0; a Rayleigh mode has a + b·ω²).
+    ///
+    /// The coefficients are the exponential of the mode's state matrix augmented by the load
+    /// and its slope (Van Loan's construction), in the step's own time s = t/h and with the
+    /// state scaled to `[q, h·v, h²·p, h²·(p₁ − p₀)]`, so that every entry is 1, (ω·h)² or
+    /// 2ζω·h:
+    ///
+    /// ```text
+    /// d/ds [q, hv, h²p, h²Δp] = [[0, 1, 0, 0], [−(ωh)², −2ζωh, 1, 0], [0, 0, 0, 1], 0]·[…]
+    /// ```
+    ///
+    /// One formula for every mode: no cancellation where ω·h is small (the closed form's
+    /// (1 − cos ωh)/ω² loses all its digits below ω·h ≈ 1e-8), and a mode of zero frequency
+    /// (a bridge with next to no bending stiffness) steps as the free mass it is.
     pub fn new(omega: f64, two_zeta_omega: f64, h: f64) -> ExactStep {
-        let w2 = omega * omega;
-        let sigma = 0.5 * two_zeta_omega;
-        // The free response: the state transition e^{A h} of [q, v].
-        let free = |t: f64| -> [f64; 4] {
-            let (c, s) = cos_sin_over(omega, sigma, t);
-            let e = (-sigma * t).exp();
-            [e * (c + sigma * s), e * s, -w2 * e * s, e * (c - sigma * s)]
-        };
-        let [pqq, pqv, pvq, pvv] = free(h);
-        // A unit load held from 0: the particular solution 1/ω² and the free response that
-        // starts the mode at rest.
-        let (q_hold, v_hold) = ((1.0 - pqq) / w2, -pvq / w2);
-        // A load rising from 0 to 1 over the step: the particular solution A + B·t with
-        // B = 1/(ω² h), A = −2ζω·B/ω², and the free response that starts the mode at rest.
-        let slope = 1.0 / (w2 * h);
-        let start = -two_zeta_omega * slope / w2;
-        let q_ramp = start + slope * h - (pqq * start + pqv * slope);
-        let v_ramp = slope - (pvq * start + pvv * slope);
-        let q_ramp = small_step_series(omega, sigma, h).unwrap_or(q_ramp);
+        let wh = omega * h;
+        let state = Matrix4::new(
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            -wh * wh,
+            -two_zeta_omega * h,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        );
+        let e = state.exp();
+        // q₁ = e₀₀ q₀ + e₀₁ h v₀ + e₀₂ h² p₀ + e₀₃ h² (p₁ − p₀), and h v₁ likewise from row 1.
+        let h2 = h * h;
         ExactStep {
-            a_qq: pqq,
-            a_qv: pqv,
-            a_vq: pvq,
-            a_vv: pvv,
-            b0: q_hold - q_ramp,
-            b1: q_ramp,
-            c0: v_hold - v_ramp,
-            c1: v_ramp,
+            a_qq: e[(0, 0)],
+            a_qv: e[(0, 1)] * h,
+            a_vq: e[(1, 0)] / h,
+            a_vv: e[(1, 1)],
+            b0: (e[(0, 2)] - e[(0, 3)]) * h2,
+            b1: e[(0, 3)] * h2,
+            c0: (e[(1, 2)] - e[(1, 3)]) * h,
+            c1: e[(1, 3)] * h,
         }
     }
 
@@ -80,41 +98,6 @@ impl ExactStep {
     pub fn velocity(&self, q: f64, v: f64, p0: f64, p1: f64) -> f64 {
         self.a_vq * q + self.a_vv * v + self.c0 * p0 + self.c1 * p1
     }
-}
-
-/// `(cos ω_d t, sin(ω_d t)/ω_d)` with ω_d = √(ω² − σ²), continued to the critically damped
-/// (t) and overdamped (cosh, sinh) cases.
-fn cos_sin_over(omega: f64, sigma: f64, t: f64) -> (f64, f64) {
-    let d2 = omega * omega - sigma * sigma;
-    if d2 > 1e-12 * omega * omega {
-        let wd = d2.sqrt();
-        ((wd * t).cos(), (wd * t).sin() / wd)
-    } else if d2 < -1e-12 * omega * omega {
-        let wd = (-d2).sqrt();
-        ((wd * t).cosh(), (wd * t).sinh() / wd)
-    } else {
-        (1.0, t)
-    }
-}
-
-/// The ramp response q₁ for a unit end load, by its Taylor series when ω·h is small (where the
-/// closed form loses digits to cancellation): h²/6 − (2σ)·h³/24 + (4σ² − ω²)·h⁴/120 … for
-/// an undamped or lightly damped mode; `None` when the closed form is accurate.
-fn small_step_series(omega: f64, sigma: f64, h: f64) -> Option<f64> {
-    if omega * h > 1e-2 || sigma * h > 1e-2 {
-        return None;
-    }
-    // q̈ = p(t) − 2σ q̇ − ω² q from rest with p = t/h: the series of q(h) through h⁶.
-    let (w2, s2) = (omega * omega, 2.0 * sigma);
-    // Coefficients q_k of t^k: q_3 = 1/(6h), then q_{k+2} = −(s2·(k+1)·q_{k+1} + w2·q_k) /
-    // ((k+2)(k+1)).
-    let mut q = [0.0; 8];
-    q[3] = 1.0 / (6.0 * h);
-    for k in 2..6 {
-        q[k + 2] =
-            -(s2 * (k + 1) as f64 * q[k + 1] + w2 * q[k]) / ((k + 2) as f64 * (k + 1) as f64);
-    }
-    Some((3..8).rev().fold(0.0, |acc, k| acc * h + q[k]) * h * h * h)
 }
 
 #[cfg(test)]
@@ -173,12 +156,98 @@ mod tests {
         }
     }
 
+    /// The undamped mode's closed form, from the hold and ramp responses of the module docs.
+    fn undamped(omega: f64, h: f64) -> ExactStep {
+        let (x, w2) = (omega * h, omega * omega);
+        let (c, s) = (x.cos(), x.sin());
+        let (q_hold, v_hold) = ((1.0 - c) / w2, s / omega);
+        let (q_ramp, v_ramp) = ((h - s / omega) / (w2 * h), (1.0 - c) / (w2 * h));
+        ExactStep {
+            a_qq: c,
+            a_qv: s / omega,
+            a_vq: -omega * s,
+            a_vv: c,
+            b0: q_hold - q_ramp,
+            b1: q_ramp,
+            c0: v_hold - v_ramp,
+            c1: v_ramp,
+        }
+    }
+
+    fn coefficients(s: &ExactStep) -> [f64; 8] {
+        [s.a_qq, s.a_qv, s.a_vq, s.a_vv, s.b0, s.b1, s.c0, s.c1]
+    }
+
+    /// Each coefficient against its reference, in the units of the step's own time (1, h,
+    /// 1/h, 1, h², h², h, h), so that one that vanishes with ω still counts.
+    fn assert_close(found: &ExactStep, expected: &ExactStep, omega: f64, h: f64, tol: f64) {
+        let scale = [1.0, h, 1.0 / h, 1.0, h * h, h * h, h, h];
+        for (k, ((f, e), s)) in coefficients(found)
+            .iter()
+            .zip(coefficients(expected))
+            .zip(scale)
+            .enumerate()
+        {
+            let err = (f - e).abs() / s;
+            assert!(err < tol, "ω {omega}, h {h}: coefficient {k}: {f} vs {e}");
+        }
+    }
+
     #[test]
-    fn the_series_and_the_closed_form_agree_where_both_hold() {
-        let (omega, h) = (9.9, 1e-3);
-        let s = ExactStep::new(omega, 0.0, h);
-        let x: f64 = omega * h;
-        let closed = (1.0 - x.sin() / x) / (omega * omega);
-        assert!((s.b1 - closed).abs() / closed < 1e-9);
+    fn matches_the_closed_form_of_an_undamped_mode() {
+        // Where the closed form keeps its digits (ω·h ≥ 0.05: 1 − cos loses under 4 of them);
+        // the exponential's own error is a few units of 1e-16.
+        let h = 1e-3;
+        for x in [0.05, 0.2, 0.5, 1.0, 2.0] {
+            let omega = x / h;
+            assert_close(
+                &ExactStep::new(omega, 0.0, h),
+                &undamped(omega, h),
+                omega,
+                h,
+                1e-12,
+            );
+        }
+    }
+
+    #[test]
+    fn a_mode_of_zero_frequency_steps_as_a_free_mass() {
+        // q̈ = p linear over the step: q₁ = q₀ + h v₀ + h²(p₀/3 + p₁/6), v₁ = v₀ + h(p₀ + p₁)/2.
+        let h = 2e-3;
+        let particle = ExactStep {
+            a_qq: 1.0,
+            a_qv: h,
+            a_vq: 0.0,
+            a_vv: 1.0,
+            b0: h * h / 3.0,
+            b1: h * h / 6.0,
+            c0: h / 2.0,
+            c1: h / 2.0,
+        };
+        // ω = 0 (an eigenvalue clamped at zero) and ω·h = 1e-150, where the closed form's
+        // (1 − cos ωh)/ω² is 0/1e-294.
+        for omega in [0.0, 1e-147] {
+            assert_close(&ExactStep::new(omega, 0.0, h), &particle, omega, h, 1e-15);
+        }
+        // Small ω·h: the closed form's leading correction, b₁ = h²/6·(1 − (ωh)²/20).
+        let (omega, h) = (1e-2, 1e-4);
+        let b1 = ExactStep::new(omega, 0.0, h).b1;
+        let series = h * h / 6.0 * (1.0 - (omega * h).powi(2) / 20.0);
+        assert!((b1 - series).abs() < 1e-15 * h * h, "{b1} vs {series}");
+    }
+
+    #[test]
+    fn a_damped_mode_of_zero_frequency_matches_a_fine_integration() {
+        // q̈ + c·q̇ = p: a free mass under mass-proportional damping, light and heavy.
+        let h = 1e-3;
+        for c in [5.0, 5e3] {
+            let s = ExactStep::new(0.0, c, h);
+            let (q0, v0, p0, p1) = (1e-3, -0.2, 50.0, -80.0);
+            let q1 = s.free_displacement(q0, v0, p0) + s.b1 * p1;
+            let v1 = s.velocity(q0, v0, p0, p1);
+            let (qr, vr) = rk4(0.0, c, h, q0, v0, p0, p1);
+            assert!((q1 - qr).abs() < 1e-9 * qr.abs(), "c {c}: q {q1} vs {qr}");
+            assert!((v1 - vr).abs() < 1e-9 * vr.abs(), "c {c}: v {v1} vs {vr}");
+        }
     }
 }

@@ -378,8 +378,31 @@ impl Simulation {
         &self.state
     }
 
-    /// Restores a state taken from this simulation (or one with the same model), exactly.
+    /// Restores a state taken from this simulation (or one with the same model), exactly. A
+    /// state that holds non-finite numbers is refused: no step can continue from it.
     pub fn restore(&mut self, state: &State) -> Result<(), PhysicsError> {
+        self.check_shape(state)?;
+        if !state.is_finite() {
+            return Err(PhysicsError::CorruptState {
+                reason: "the state holds non-finite numbers".into(),
+            });
+        }
+        self.install_state(state);
+        Ok(())
+    }
+
+    /// Restores the state a failed step left (it may hold non-finite numbers) so that its
+    /// values can be read as they were; the shapes are checked as by [`Simulation::restore`].
+    /// A step from it fails again as diverged: restore a state from before the failure to
+    /// continue.
+    pub fn restore_failed(&mut self, state: &State) -> Result<(), PhysicsError> {
+        self.check_shape(state)?;
+        self.install_state(state);
+        Ok(())
+    }
+
+    /// Whether `state` has the shape of this simulation's states.
+    fn check_shape(&self, state: &State) -> Result<(), PhysicsError> {
         let check = |what, expected: usize, found: usize| {
             if expected == found {
                 Ok(())
@@ -416,15 +439,12 @@ impl Simulation {
             "contacts",
             self.initial.contacts.len(),
             state.contacts.len(),
-        )?;
-        if !state.is_finite() {
-            return Err(PhysicsError::CorruptState {
-                reason: "the state holds non-finite numbers".into(),
-            });
-        }
+        )
+    }
+
+    fn install_state(&mut self, state: &State) {
         self.state.clone_from(state);
         self.state_changed();
-        Ok(())
     }
 
     /// Back to the initial state at t = 0 (factorizations are kept).
