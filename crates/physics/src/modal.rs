@@ -177,7 +177,7 @@ impl ModalBasis {
     /// Finite-element DOF `dof`'s value for modal coordinates `q`: `Φ[dof, :]·q`.
     #[inline]
     pub fn value(&self, dof: usize, q: &[f64]) -> f64 {
-        self.row(dof).iter().zip(q).map(|(p, q)| p * q).sum()
+        dot(self.row(dof), q)
     }
 
     /// DOF `dof`'s value for each of four sets of modal coordinates (displacement, velocity,
@@ -215,10 +215,30 @@ impl ModalBasis {
 
     /// A contact's shape row in modal coordinates, `N Φ`, into `out` (zeros off the deck).
     pub fn shape_row(&self, shape: &ContactShape, out: &mut [f64]) {
-        out.iter_mut().for_each(|x| *x = 0.0);
-        for (dof, w) in shape.entries() {
-            for (o, p) in out.iter_mut().zip(self.row(dof)) {
-                *o += w * p;
+        let [d0, d1, d2, d3] = shape.dofs;
+        let [w0, w1, w2, w3] = shape.weights;
+        match shape.len {
+            // A beam element's vertical shape (two nodes, w and θ): one pass for the four rows.
+            4 => {
+                let rows = (self.row(d0), self.row(d1), self.row(d2), self.row(d3));
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = w0 * rows.0[i] + w1 * rows.1[i] + w2 * rows.2[i] + w3 * rows.3[i];
+                }
+            }
+            // Its axial shape (two nodes, u).
+            2 => {
+                let rows = (self.row(d0), self.row(d1));
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = w0 * rows.0[i] + w1 * rows.1[i];
+                }
+            }
+            _ => {
+                out.iter_mut().for_each(|x| *x = 0.0);
+                for (dof, w) in shape.entries() {
+                    for (o, p) in out.iter_mut().zip(self.row(dof)) {
+                        *o += w * p;
+                    }
+                }
             }
         }
     }
@@ -235,11 +255,39 @@ impl ModalBasis {
     }
 }
 
+/// `a·b` summed in four independent partial sums: a sequential sum waits on each addition
+/// before the next (its latency, about four cycles), four of them fill the adder.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let whole = n / 4 * 4;
+    let mut sums = [0.0; 4];
+    for (p, q) in a[..whole].chunks_exact(4).zip(b[..whole].chunks_exact(4)) {
+        for k in 0..4 {
+            sums[k] += p[k] * q[k];
+        }
+    }
+    let tail: f64 = a[whole..].iter().zip(&b[whole..]).map(|(p, q)| p * q).sum();
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::config::BridgeConfig;
     use crate::mesh::Mesh;
+
+    #[test]
+    fn dot_is_the_sum_of_the_products_at_every_length() {
+        for n in 0..12 {
+            let a: Vec<f64> = (0..n).map(|k| 1.0 + k as f64).collect();
+            let b: Vec<f64> = (0..n).map(|k| 0.5 - k as f64).collect();
+            let naive: f64 = a.iter().zip(&b).map(|(p, q)| p * q).sum();
+            // Integers and halves: every partial sum is exact, in any order.
+            assert_eq!(dot(&a, &b), naive, "n = {n}");
+        }
+    }
 
     #[test]
     fn modes_are_mass_orthonormal_and_diagonalize_the_stiffness() {

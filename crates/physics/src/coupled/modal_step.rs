@@ -5,13 +5,15 @@
 //! The equations are those of [`super::low_rank`] with `A_b` diagonal and the columns of `U`
 //! the rows `N Φ`: `x₀ = A⁻¹ (f − U g)`, `(I + F H) y = Uᵀ x₀ + F b` with `F = Uᵀ A⁻¹ U`,
 //! `h = H y − b` and `x = x₀ − A⁻¹ U h`. Every column of U is dense over the modes, so F is
-//! formed in full and the small system solved dense: O(m²·modes + m³) for m contacts.
+//! formed in full and the small system solved dense: O(m²·modes + m³) for m contacts. `x₀` is
+//! never formed apart (`Uᵀ x₀ = Uᵀ A⁻¹ f − F g`, and `x = A⁻¹ f − A⁻¹ U (g + h)` in one pass),
+//! and the road displacements at the end of the step are `y` itself (`y = y₀ − F h = Uᵀ x`).
 use super::contact::{ContactShape, ContactSpec};
 use super::contact_system::ContactCoupling;
 use super::dense::{band_lu_solve_in_place, Band};
-use super::operator::MAX_DISPLACEMENT;
+use super::operator::divergence_check;
 use crate::damping::Rayleigh;
-use crate::modal::ModalBasis;
+use crate::modal::{dot, ModalBasis};
 use crate::modal_exact::ExactStep;
 use crate::newmark::NewmarkCoefficients;
 use crate::state::Dofs;
@@ -22,11 +24,14 @@ pub struct ModalStep {
     /// Per mode, the compliance to the end-of-step load: `1 / Aᵢ` (trapezoidal rule) or the
     /// exact step's `b₁`.
     inverse: Vec<f64>,
-    /// Per mode, the exact step (`None` for a mode left to the trapezoidal rule), when the
-    /// modes are stepped exactly.
-    exact: Option<Vec<Option<ExactStep>>>,
+    /// Per mode, `1 / inverse` (a product in the step where a division would cost more).
+    stiffness: Vec<f64>,
+    /// The exact steps of the modes that take one, when the modes are stepped exactly.
+    exact: Option<ExactModes>,
     /// The trapezoidal rule's coefficients.
     coefficients: NewmarkCoefficients,
+    /// The mass-proportional damping `a` (1/s).
+    rayleigh_mass: f64,
     /// Per mode, the start load p₀ and the end displacement's free part (exact steps only).
     load_start: Vec<f64>,
     free: Vec<f64>,
@@ -38,6 +43,8 @@ pub struct ModalStep {
     scaled: Vec<f64>,
     /// Per contact, whether it is on the deck this step.
     on_deck: Vec<bool>,
+    /// Per contact, its load `g = k·t + P` on the bridge this step.
+    loads: Vec<f64>,
     /// `F`, then the system `I + F H` in full band storage, and its right-hand side.
     flexibility: Vec<f64>,
     system: Vec<f64>,
@@ -46,6 +53,45 @@ pub struct ModalStep {
     /// The road displacements y of the contact system.
     pub y: Vec<f64>,
     h: Vec<f64>,
+}
+
+/// The exact steps ([`ExactStep`]) of the modes that take one, their coefficients side by side
+/// (so that the loops over them are straight and vectorize): the modes `0..len()`, since the
+/// basis is ascending and a mode takes its exact step when its ω·dt is within the limit.
+#[derive(Debug)]
+struct ExactModes {
+    a_qq: Vec<f64>,
+    a_qv: Vec<f64>,
+    a_vq: Vec<f64>,
+    a_vv: Vec<f64>,
+    b0: Vec<f64>,
+    c0: Vec<f64>,
+    c1: Vec<f64>,
+    /// ω².
+    w2: Vec<f64>,
+    /// The damping term `a + b·ω²` (2ζω).
+    damping: Vec<f64>,
+}
+
+impl ExactModes {
+    fn new(steps: &[ExactStep], omega: &[f64], damping: &[f64]) -> ExactModes {
+        let take = |f: fn(&ExactStep) -> f64| steps.iter().map(f).collect();
+        ExactModes {
+            a_qq: take(|s| s.a_qq),
+            a_qv: take(|s| s.a_qv),
+            a_vq: take(|s| s.a_vq),
+            a_vv: take(|s| s.a_vv),
+            b0: take(|s| s.b0),
+            c0: take(|s| s.c0),
+            c1: take(|s| s.c1),
+            w2: omega[..steps.len()].iter().map(|w| w * w).collect(),
+            damping: damping[..steps.len()].to_vec(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.a_qq.len()
+    }
 }
 
 impl ModalStep {
@@ -64,38 +110,44 @@ impl ModalStep {
             .iter()
             .map(|w| rayleigh.stiffness * w * w)
             .collect();
-        let exact: Option<Vec<Option<ExactStep>>> = exact.map(|limit| {
-            basis
+        let damping: Vec<f64> = stiffness_damping
+            .iter()
+            .map(|bw2| rayleigh.mass + bw2)
+            .collect();
+        let steps: Vec<ExactStep> = match exact {
+            Some(limit) => basis
                 .omega
                 .iter()
-                .zip(&stiffness_damping)
-                .map(|(w, bw2)| {
-                    (w * co.dt <= limit).then(|| ExactStep::new(*w, rayleigh.mass + bw2, co.dt))
-                })
-                .collect()
-        });
-        let trapezoidal = |i: usize| {
-            let (w, bw2) = (basis.omega[i], stiffness_damping[i]);
-            1.0 / (co.mass + co.damping * (rayleigh.mass + bw2) + w * w)
+                .zip(&damping)
+                .take_while(|(w, _)| *w * co.dt <= limit)
+                .map(|(w, c)| ExactStep::new(*w, *c, co.dt))
+                .collect(),
+            None => Vec::new(),
         };
-        let inverse = (0..r)
-            .map(|i| match exact.as_ref().and_then(|e| e[i]) {
-                Some(step) => step.b1,
-                None => trapezoidal(i),
-            })
+        let trapezoidal = |i: usize| {
+            let w = basis.omega[i];
+            1.0 / (co.mass + co.damping * damping[i] + w * w)
+        };
+        let inverse: Vec<f64> = (0..r)
+            .map(|i| steps.get(i).map_or_else(|| trapezoidal(i), |step| step.b1))
             .collect();
+        let exact = exact.map(|_| ExactModes::new(&steps, &basis.omega, &damping));
+        let stiffness = inverse.iter().map(|c| 1.0 / c).collect();
         let m = contacts;
         let band = full_band(m);
         ModalStep {
             inverse,
-            load_start: vec![0.0; if exact.is_some() { r } else { 0 }],
-            free: vec![0.0; if exact.is_some() { r } else { 0 }],
+            stiffness,
+            load_start: vec![0.0; steps.len()],
+            free: vec![0.0; steps.len()],
             exact,
             coefficients: *co,
+            rayleigh_mass: rayleigh.mass,
             stiffness_damping,
             rows: vec![0.0; m * r],
             scaled: vec![0.0; m * r],
             on_deck: vec![false; m],
+            loads: vec![0.0; m],
             flexibility: vec![0.0; m * m],
             system: vec![0.0; m * band.width()],
             b: vec![0.0; m],
@@ -110,104 +162,100 @@ impl ModalStep {
         self.exact.is_some()
     }
 
-    /// The free part of the step, scaled by `A` (so that [`ModalStep::free_response`] can add
-    /// the contact loads before dividing), into `x`: `M·p_m' + b·Ω²·p_c` from the trapezoidal
-    /// predictors (`predictor_mass` holds `p_m + a·p_c`, as for the finite-element bridge;
-    /// M = I), or for exact steps the free end displacement over `b₁` (the modes left to the
-    /// trapezoidal rule take their predictors there too).
-    pub fn start(
-        &mut self,
-        basis: &ModalBasis,
-        rayleigh: Rayleigh,
-        bridge: &Dofs,
-        predictors: (&[f64], &[f64]),
-        x: &mut [f64],
-    ) {
-        let r = basis.modes();
-        let (pm, pc) = predictors;
-        let trapezoidal = |i: usize| pm[i] + self.stiffness_damping[i] * pc[i];
-        match &self.exact {
-            None => {
-                for (i, x) in x.iter_mut().enumerate().take(r) {
-                    *x = trapezoidal(i);
-                }
+    /// The free part of the step, scaled by `A` (so that [`ModalStep::correct`] can add the
+    /// contact loads before dividing), into `x`: for the modes stepped exactly the free end
+    /// displacement over `b₁`, for the others `M·p_m' + b·Ω²·p_c` from the trapezoidal
+    /// predictors (`p_m' = p_m + a·p_c` as for the finite-element bridge; M = I).
+    pub fn start(&mut self, bridge: &Dofs, x: &mut [f64]) {
+        let r = x.len();
+        let (d, v, a) = (&bridge.d[..r], &bridge.v[..r], &bridge.a[..r]);
+        let n = self.exact.as_ref().map_or(0, ExactModes::len);
+        if let Some(e) = &self.exact {
+            // Sliced to one length, so that the loop runs without bounds checks.
+            let (a_qq, a_qv, b0) = (&e.a_qq[..n], &e.a_qv[..n], &e.b0[..n]);
+            let (damping, w2, stiffness) = (&e.damping[..n], &e.w2[..n], &self.stiffness[..n]);
+            let (load_start, free, x) =
+                (&mut self.load_start[..n], &mut self.free[..n], &mut x[..n]);
+            for i in 0..n {
+                // The start load from the start state, so that the start accelerations'
+                // corrections (a deck-end crossing) raise it as they raise a.
+                let p0 = a[i] + damping[i] * v[i] + w2[i] * d[i];
+                load_start[i] = p0;
+                free[i] = a_qq[i] * d[i] + a_qv[i] * v[i] + b0[i] * p0;
+                x[i] = free[i] * stiffness[i];
             }
-            Some(steps) => {
-                for (i, step) in steps.iter().enumerate() {
-                    let Some(step) = step else {
-                        x[i] = trapezoidal(i);
-                        continue;
-                    };
-                    let (q, v, a) = (bridge.d[i], bridge.v[i], bridge.a[i]);
-                    let w2 = basis.omega[i] * basis.omega[i];
-                    // The start load from the start state, so that the start accelerations'
-                    // corrections (a deck-end crossing) raise it as they raise a.
-                    let p0 = a + (rayleigh.mass + self.stiffness_damping[i]) * v + w2 * q;
-                    self.load_start[i] = p0;
-                    self.free[i] = step.free_displacement(q, v, p0);
-                    x[i] = self.free[i] / step.b1;
-                }
-            }
+        }
+        let co = &self.coefficients;
+        let damping = &self.stiffness_damping[..r];
+        for i in n..r {
+            let pc = co.damping_predictor(d[i], v[i], a[i]);
+            let pm = co.mass_predictor(d[i], v[i], a[i]) + self.rayleigh_mass * pc;
+            x[i] = pm + damping[i] * pc;
         }
     }
 
-    /// The free response `x₀ = A⁻¹ (x − U g)` in place, `x` from [`ModalStep::start`], with
-    /// the contact loads `g = k·t + P`; also forms the contacts' modal rows from `shapes`.
+    /// Forms the contacts' modal rows from `shapes`, the rows scaled by `A⁻¹`, the flexibility
+    /// `F` and `y₀ = Uᵀ x₀` of the free response `x₀ = A⁻¹ (x − U g)` with the contact loads
+    /// `g = k·t + P`, `x` from [`ModalStep::start`]. `x` is left as it is: x₀ is never formed
+    /// apart, [`ModalStep::correct`] forms `x₀ − A⁻¹ U h` in one pass, and `y₀ = Uᵀ A⁻¹ x − F g`
+    /// reads nothing more than the rows.
     pub fn free_response(
         &mut self,
         basis: &ModalBasis,
         shapes: &[ContactShape],
         contacts: &[ContactSpec],
         targets: &[f64],
-        x: &mut [f64],
+        x: &[f64],
     ) {
         let r = basis.modes();
+        let m = self.on_deck.len();
         for (c, (shape, spec)) in shapes.iter().zip(contacts).enumerate() {
             self.on_deck[c] = shape.len > 0;
-            let row = &mut self.rows[c * r..(c + 1) * r];
+            self.loads[c] = spec.k * targets[c] + spec.static_force;
+            self.y[c] = 0.0;
             if !self.on_deck[c] {
                 continue;
             }
+            let row = &mut self.rows[c * r..(c + 1) * r];
             basis.shape_row(shape, row);
-            let g = spec.k * targets[c] + spec.static_force;
-            for (x, p) in x.iter_mut().zip(row.iter()) {
-                *x -= g * p;
-            }
-            for ((s, p), inv) in self.scaled[c * r..(c + 1) * r]
-                .iter_mut()
-                .zip(row.iter())
-                .zip(&self.inverse)
-            {
+            let scaled = &mut self.scaled[c * r..(c + 1) * r];
+            for ((s, p), inv) in scaled.iter_mut().zip(row.iter()).zip(&self.inverse) {
                 *s = p * inv;
             }
+            self.y[c] = dot(scaled, x);
         }
-        for (x, inv) in x.iter_mut().zip(&self.inverse) {
-            *x *= inv;
-        }
-    }
-
-    /// Solves the contact system and applies the correction `x ← x₀ − A⁻¹ U h` in place (`x`
-    /// holds x₀, [`ModalStep::b`] holds b); y is left in [`ModalStep::y`]. Returns false if
-    /// the small system is singular.
-    pub fn correct(&mut self, coupling: &ContactCoupling, x: &mut [f64]) -> bool {
-        let m = self.on_deck.len();
-        let r = self.inverse.len();
-        if !self.on_deck.iter().any(|&d| d) {
-            self.y.iter_mut().for_each(|y| *y = 0.0);
-            return true;
-        }
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
-        // F[c][d] = (N Φ)_c · A⁻¹ (N Φ)_d, zero for a contact off the deck; y₀ = Uᵀ x₀.
+        // F[c][d] = (N Φ)_c · A⁻¹ (N Φ)_d, zero for a contact off the deck (symmetric: the
+        // upper triangle is formed, the lower copied).
         for c in 0..m {
             let row_c = &self.rows[c * r..(c + 1) * r];
-            for d in 0..m {
-                self.flexibility[c * m + d] = if self.on_deck[c] && self.on_deck[d] {
+            for d in c..m {
+                let f = if self.on_deck[c] && self.on_deck[d] {
                     dot(row_c, &self.scaled[d * r..(d + 1) * r])
                 } else {
                     0.0
                 };
+                self.flexibility[c * m + d] = f;
+                self.flexibility[d * m + c] = f;
             }
-            self.y[c] = if self.on_deck[c] { dot(row_c, x) } else { 0.0 };
+        }
+        for c in (0..m).filter(|&c| self.on_deck[c]) {
+            let f = &self.flexibility[c * m..(c + 1) * m];
+            self.y[c] -= dot(f, &self.loads);
+        }
+    }
+
+    /// Solves the contact system and forms the end displacements `x ← A⁻¹ x − A⁻¹ U (g + h)`
+    /// in place (`x` as from [`ModalStep::start`], [`ModalStep::b`] holds b); y is left in
+    /// [`ModalStep::y`]. Returns false if the small system is singular.
+    pub fn correct(&mut self, coupling: &ContactCoupling, x: &mut [f64]) -> bool {
+        let m = self.on_deck.len();
+        let r = self.inverse.len();
+        for (x, inv) in x.iter_mut().zip(&self.inverse) {
+            *x *= inv;
+        }
+        if !self.on_deck.iter().any(|&d| d) {
+            self.y.iter_mut().for_each(|y| *y = 0.0);
+            return true;
         }
         // I + F H and y₀ + F b.
         let band = full_band(m);
@@ -232,9 +280,9 @@ impl ModalStep {
             *h = coupling.row(c).map(|(d, v)| v * self.y[d]).sum::<f64>() - self.b[c];
         }
         for c in (0..m).filter(|&c| self.on_deck[c]) {
-            let h = self.h[c];
+            let load = self.loads[c] + self.h[c];
             for (x, s) in x.iter_mut().zip(&self.scaled[c * r..(c + 1) * r]) {
-                *x -= h * s;
+                *x -= load * s;
             }
         }
         true
@@ -243,55 +291,39 @@ impl ModalStep {
     /// For exact steps, moves the modes to the end displacements `x`: the end loads from
     /// `x = free + b₁·p₁`, the velocities from the exact step, the accelerations from the
     /// equations of motion. Returns the sum of the new accelerations (NaN when a displacement
-    /// exceeds [`MAX_DISPLACEMENT`]), as the trapezoidal update does.
-    pub fn exact_update(
-        &self,
-        basis: &ModalBasis,
-        rayleigh: Rayleigh,
-        bridge: &mut Dofs,
-        x: &[f64],
-    ) -> f64 {
-        let Some(steps) = &self.exact else {
+    /// exceeds [`super::operator::MAX_DISPLACEMENT`]), as the trapezoidal update does.
+    pub fn exact_update(&self, bridge: &mut Dofs, x: &[f64]) -> f64 {
+        let Some(e) = &self.exact else {
             return f64::NAN;
         };
-        let (mut sum, mut largest) = (0.0, 0.0_f64);
-        for (i, step) in steps.iter().enumerate() {
-            let (d, v, a) = (bridge.d[i], bridge.v[i], bridge.a[i]);
-            let (v1, a1) = match step {
-                None => self.coefficients.update(d, v, a, x[i]),
-                Some(step) => {
-                    let p1 = (x[i] - self.free[i]) / step.b1;
-                    let v1 = step.velocity(d, v, self.load_start[i], p1);
-                    let w2 = basis.omega[i] * basis.omega[i];
-                    (
-                        v1,
-                        p1 - (rayleigh.mass + self.stiffness_damping[i]) * v1 - w2 * x[i],
-                    )
-                }
-            };
-            (bridge.d[i], bridge.v[i], bridge.a[i]) = (x[i], v1, a1);
-            sum += a1;
-            largest = largest.max(x[i].abs());
+        let r = x.len();
+        let (d, v, a) = (&mut bridge.d[..r], &mut bridge.v[..r], &mut bridge.a[..r]);
+        let n = e.len();
+        // Sliced to one length, so that the loop runs without bounds checks.
+        let (a_vq, a_vv, c0, c1) = (&e.a_vq[..n], &e.a_vv[..n], &e.c0[..n], &e.c1[..n]);
+        let (damping, w2, stiffness) = (&e.damping[..n], &e.w2[..n], &self.stiffness[..n]);
+        let (load_start, free) = (&self.load_start[..n], &self.free[..n]);
+        for i in 0..n {
+            let p1 = (x[i] - free[i]) * stiffness[i];
+            let v1 = a_vq[i] * d[i] + a_vv[i] * v[i] + c0[i] * load_start[i] + c1[i] * p1;
+            let a1 = p1 - damping[i] * v1 - w2[i] * x[i];
+            (d[i], v[i], a[i]) = (x[i], v1, a1);
         }
-        if largest > MAX_DISPLACEMENT {
-            f64::NAN
-        } else {
-            sum
+        for i in n..r {
+            let (v1, a1) = self.coefficients.update(d[i], v[i], a[i], x[i]);
+            (d[i], v[i], a[i]) = (x[i], v1, a1);
         }
+        divergence_check(bridge)
     }
 
-    /// The road displacement `(N Φ)_c · q` under contact c for modal displacements `q` (the
-    /// rows of the last [`ModalStep::free_response`]; zero off the deck).
-    pub fn road(&self, c: usize, q: &[f64]) -> f64 {
-        if !self.on_deck[c] {
-            return 0.0;
+    /// The road displacement `(N Φ)_c · q` under contact c at the end of the step, zero off
+    /// the deck: the contact system's `y`, since `y = y₀ − F h = Uᵀ (x₀ − A⁻¹ U h)`.
+    pub fn road(&self, c: usize) -> f64 {
+        if self.on_deck[c] {
+            self.y[c]
+        } else {
+            0.0
         }
-        let r = self.inverse.len();
-        self.rows[c * r..(c + 1) * r]
-            .iter()
-            .zip(q)
-            .map(|(p, q)| p * q)
-            .sum()
     }
 }
 

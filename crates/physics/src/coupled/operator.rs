@@ -249,20 +249,13 @@ impl StepOperator {
                     let Some(basis) = modal else {
                         return Err(StepFailure::Singular("modal bridge"));
                     };
-                    bridge_predictors(&co, rayleigh, &state.bridge, work);
-                    step.start(
-                        basis,
-                        rayleigh,
-                        &state.bridge,
-                        (&work.predictor_mass[..n], &work.predictor_damping[..n]),
-                        &mut work.rhs_bridge,
-                    );
+                    step.start(&state.bridge, &mut work.rhs_bridge);
                     step.free_response(
                         basis,
                         &work.shapes,
                         contacts,
                         &work.targets,
-                        &mut work.rhs_bridge,
+                        &work.rhs_bridge,
                     );
                 }
             },
@@ -377,10 +370,10 @@ impl StepOperator {
         }
         // Newmark update of velocities and accelerations (the bridge's modes by their exact
         // step, if so chosen).
-        let mut sum = match (&self.path, modal) {
-            (PathData::LowRank(data), Some(basis)) => match &data.bridge {
+        let mut sum = match &self.path {
+            PathData::LowRank(data) => match &data.bridge {
                 BridgePart::Modal(step) if step.is_exact() => {
-                    step.exact_update(basis, rayleigh, &mut state.bridge, &work.rhs_bridge)
+                    step.exact_update(&mut state.bridge, &work.rhs_bridge)
                 }
                 _ => newmark_update(&co, &mut state.bridge, &work.rhs_bridge),
             },
@@ -395,7 +388,7 @@ impl StepOperator {
             let wheel = state.vehicles[spec.vehicle].dofs.d[spec.local_dof];
             let road = match &self.path {
                 PathData::LowRank(data) => match &data.bridge {
-                    BridgePart::Modal(step) => step.road(c, &state.bridge.d),
+                    BridgePart::Modal(step) => step.road(c),
                     BridgePart::Nodal(_) => work.shapes[c].apply(&state.bridge.d),
                 },
                 PathData::Monolithic { .. } => work.shapes[c].apply(&state.bridge.d),
@@ -587,20 +580,43 @@ fn car_of(cars: &[Range<usize>], dof: usize) -> Range<usize> {
 /// tests/regression_fuzz_deserialize_state_dense_overflow.rs).
 pub const MAX_DISPLACEMENT: f64 = 1e100;
 
-/// Updates displacements, velocities and accelerations; returns the sum of the new
-/// accelerations, which is finite exactly when they all are (NaN and ±Inf propagate), or NaN
-/// when a displacement exceeds [`MAX_DISPLACEMENT`].
+/// Updates displacements, velocities and accelerations; returns [`divergence_check`] of the
+/// new state.
 fn newmark_update(co: &NewmarkCoefficients, dofs: &mut Dofs, d_new: &[f64]) -> f64 {
     let Dofs { d, v, a } = dofs;
-    let mut sum = 0.0;
-    let mut largest = 0.0_f64;
     for (((d, v), a), &d1) in d.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()).zip(d_new) {
         let (v1, a1) = co.update(*d, *v, *a, d1);
         (*d, *v, *a) = (d1, v1, a1);
-        sum += a1;
-        largest = largest.max(d1.abs());
     }
-    if largest > MAX_DISPLACEMENT {
+    divergence_check(dofs)
+}
+
+/// The sum of the accelerations, which is finite exactly when they all are (NaN and ±Inf
+/// propagate; a NaN displacement gives a NaN acceleration in either update), or NaN when a
+/// displacement exceeds [`MAX_DISPLACEMENT`]. A pass of its own in four partial sums and
+/// maxima, so that neither the update's loop nor this one waits on each addition.
+pub(super) fn divergence_check(dofs: &Dofs) -> f64 {
+    let n = dofs.d.len().min(dofs.a.len());
+    let (d, a) = (&dofs.d[..n], &dofs.a[..n]);
+    let whole = n / 4 * 4;
+    let (mut sums, mut largest) = ([0.0; 4], [0.0_f64; 4]);
+    for (dc, ac) in d[..whole].chunks_exact(4).zip(a[..whole].chunks_exact(4)) {
+        for k in 0..4 {
+            sums[k] += ac[k];
+            // A comparison rather than f64::max (whose NaN rule does not vectorize).
+            let size = dc[k].abs();
+            largest[k] = if size > largest[k] { size } else { largest[k] };
+        }
+    }
+    let mut sum = (sums[0] + sums[1]) + (sums[2] + sums[3]);
+    let mut big = largest
+        .iter()
+        .fold(0.0_f64, |m, &x| if x > m { x } else { m });
+    for (dk, ak) in d[whole..].iter().zip(&a[whole..]) {
+        sum += ak;
+        big = if dk.abs() > big { dk.abs() } else { big };
+    }
+    if big > MAX_DISPLACEMENT {
         f64::NAN
     } else {
         sum
@@ -654,6 +670,31 @@ fn monolithic_solve(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_divergence_check_sees_every_entry() {
+        for n in 0..10 {
+            let dofs = |i: usize| Dofs {
+                d: (0..n).map(|k| 1e-3 * (k as f64 + 1.0)).collect(),
+                v: vec![0.0; n],
+                a: (0..n).map(|k| (k + i) as f64).collect(),
+            };
+            let sum: f64 = dofs(0).a.iter().sum();
+            assert_eq!(divergence_check(&dofs(0)), sum, "n = {n}");
+            for k in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut s = dofs(0);
+                    s.a[k] = bad;
+                    assert!(!divergence_check(&s).is_finite(), "n = {n}, a[{k}] = {bad}");
+                }
+                for size in [1.01 * MAX_DISPLACEMENT, -1.01 * MAX_DISPLACEMENT] {
+                    let mut s = dofs(0);
+                    s.d[k] = size;
+                    assert!(divergence_check(&s).is_nan(), "n = {n}, d[{k}] = {size}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn independent_blocks_are_the_uncoupled_cars() {
