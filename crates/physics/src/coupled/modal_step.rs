@@ -24,8 +24,6 @@ pub struct ModalStep {
     /// Per mode, the compliance to the end-of-step load: `1 / Aᵢ` (trapezoidal rule) or the
     /// exact step's `b₁`.
     inverse: Vec<f64>,
-    /// Per mode, `1 / inverse` (a product in the step where a division would cost more).
-    stiffness: Vec<f64>,
     /// The exact steps of the modes that take one, when the modes are stepped exactly.
     exact: Option<ExactModes>,
     /// The trapezoidal rule's coefficients.
@@ -57,7 +55,9 @@ pub struct ModalStep {
 
 /// The exact steps ([`ExactStep`]) of the modes that take one, their coefficients side by side
 /// (so that the loops over them are straight and vectorize): the modes `0..len()`, since the
-/// basis is ascending and a mode takes its exact step when its ω·dt is within the limit.
+/// basis is ascending and a mode takes its exact step when its ω·dt is within the limit. The
+/// loops of [`ModalStep::start`] and [`ModalStep::exact_update`] are
+/// [`ExactStep::free_displacement`] and [`ExactStep::velocity`] written out over these columns.
 #[derive(Debug)]
 struct ExactModes {
     a_qq: Vec<f64>,
@@ -67,6 +67,8 @@ struct ExactModes {
     b0: Vec<f64>,
     c0: Vec<f64>,
     c1: Vec<f64>,
+    /// `1 / b₁`: a product in the step where a division would cost more.
+    stiffness: Vec<f64>,
     /// ω².
     w2: Vec<f64>,
     /// The damping term `a + b·ω²` (2ζω).
@@ -84,6 +86,7 @@ impl ExactModes {
             b0: take(|s| s.b0),
             c0: take(|s| s.c0),
             c1: take(|s| s.c1),
+            stiffness: steps.iter().map(|s| 1.0 / s.b1).collect(),
             w2: omega[..steps.len()].iter().map(|w| w * w).collect(),
             damping: damping[..steps.len()].to_vec(),
         }
@@ -132,12 +135,10 @@ impl ModalStep {
             .map(|i| steps.get(i).map_or_else(|| trapezoidal(i), |step| step.b1))
             .collect();
         let exact = exact.map(|_| ExactModes::new(&steps, &basis.omega, &damping));
-        let stiffness = inverse.iter().map(|c| 1.0 / c).collect();
         let m = contacts;
         let band = full_band(m);
         ModalStep {
             inverse,
-            stiffness,
             load_start: vec![0.0; steps.len()],
             free: vec![0.0; steps.len()],
             exact,
@@ -173,7 +174,7 @@ impl ModalStep {
         if let Some(e) = &self.exact {
             // Sliced to one length, so that the loop runs without bounds checks.
             let (a_qq, a_qv, b0) = (&e.a_qq[..n], &e.a_qv[..n], &e.b0[..n]);
-            let (damping, w2, stiffness) = (&e.damping[..n], &e.w2[..n], &self.stiffness[..n]);
+            let (damping, w2, stiffness) = (&e.damping[..n], &e.w2[..n], &e.stiffness[..n]);
             let (load_start, free, x) =
                 (&mut self.load_start[..n], &mut self.free[..n], &mut x[..n]);
             for i in 0..n {
@@ -301,7 +302,7 @@ impl ModalStep {
         let n = e.len();
         // Sliced to one length, so that the loop runs without bounds checks.
         let (a_vq, a_vv, c0, c1) = (&e.a_vq[..n], &e.a_vv[..n], &e.c0[..n], &e.c1[..n]);
-        let (damping, w2, stiffness) = (&e.damping[..n], &e.w2[..n], &self.stiffness[..n]);
+        let (damping, w2, stiffness) = (&e.damping[..n], &e.w2[..n], &e.stiffness[..n]);
         let (load_start, free) = (&self.load_start[..n], &self.free[..n]);
         for i in 0..n {
             let p1 = (x[i] - free[i]) * stiffness[i];
