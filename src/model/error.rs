@@ -88,6 +88,14 @@ pub enum ModelError {
         /// The variables that enter it, in words.
         check: String,
     },
+    /// The model is too ill-conditioned for a part of the scheme although every parameter is
+    /// in its range (the bridge's modes, with piers of next to no mass).
+    Conditioning {
+        /// What cannot be done, in words.
+        what: String,
+        /// The variables that enter it, in words.
+        check: String,
+    },
 }
 
 impl From<PhysicsError> for ModelError {
@@ -138,6 +146,7 @@ impl fmt::Display for ModelError {
             Self::Singular { matrix, check } => {
                 write!(f, "the {matrix} matrix is not positive definite; check {check}")
             }
+            Self::Conditioning { what, check } => write!(f, "{what}; check {check}"),
             Self::NoSimulation => write!(
                 f,
                 "the simulation does not exist (it is built from the parameters when initialization ends, or at the first read of an output during it)"

@@ -98,17 +98,15 @@ fn physics_err(layout: &Layout, vehicles: &[Option<usize>], e: PhysicsError) -> 
 
 /// An error of building the simulation (`Simulation::new`) as the FMU reports it: a matrix
 /// that is singular in floating point names the variables it is made of (the bridge's, or
-/// those of the vehicles in the slots of `vehicle_of`; the physics does not say which vehicle).
+/// those of the vehicles in the slots of `vehicle_of`; the physics does not say which vehicle),
+/// and modes beyond double precision's reach name the bridge's.
 pub fn simulation_err(
     layout: &Layout,
     values: &Values,
     vehicle_of: &[Option<usize>],
     e: PhysicsError,
 ) -> ModelError {
-    let PhysicsError::NotPositiveDefinite { matrix } = e else {
-        return e.into();
-    };
-    let names: Vec<&str> = if matrix.contains("bridge") {
+    let bridge_names = |with_solver: bool| -> Vec<&str> {
         let solver = [Global::SolverDt, Global::SolverBeta, Global::SolverGamma];
         layout
             .rows
@@ -116,12 +114,25 @@ pub fn simulation_err(
             .filter(|r| match r.binding {
                 Binding::Global(g) => {
                     BRIDGE_ROWS.iter().any(|b| b.global == g)
-                        || (matrix.contains("effective") && solver.contains(&g))
+                        || (with_solver && solver.contains(&g))
                 }
                 _ => false,
             })
             .map(|r| r.name.as_str())
             .collect()
+    };
+    let matrix = match e {
+        PhysicsError::NotPositiveDefinite { matrix } => matrix,
+        PhysicsError::InaccurateModes { .. } => {
+            return ModelError::Conditioning {
+                what: e.to_string(),
+                check: format!("the parameters {}", bridge_names(false).join(", ")),
+            }
+        }
+        _ => return e.into(),
+    };
+    let names: Vec<&str> = if matrix.contains("bridge") {
+        bridge_names(matrix.contains("effective"))
     } else {
         // Each vehicle's file when it has one, else its kind, else (the default FMU) its
         // parameters.

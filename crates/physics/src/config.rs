@@ -136,8 +136,9 @@ pub enum ModeIntegration {
     /// other coordinates.
     Exact,
     /// [`Exact`](Self::Exact) where the bridge's modes are at hand, a modal bridge or a
-    /// finite-element one of at most [`EVERY_MODE_UP_TO`] free DOFs on the low-rank path;
-    /// Newmark's rule otherwise (`"auto"`, the FMU's default).
+    /// finite-element one of at most [`EVERY_MODE_UP_TO`] free DOFs on the low-rank path whose
+    /// modes pass [`crate::modal::ModalBasis::check_accuracy`]; Newmark's rule otherwise
+    /// (`"auto"`, the FMU's default).
     Auto,
 }
 

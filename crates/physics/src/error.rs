@@ -203,6 +203,17 @@ pub enum PhysicsError {
         /// What is wrong with it.
         reason: String,
     },
+    /// The bridge's modes cannot be computed to the accuracy the modal step needs: the
+    /// Rayleigh quotient of a computed mode differs from its eigenvalue (the spread of the
+    /// bridge's masses and stiffnesses is beyond double precision's reach).
+    InaccurateModes {
+        /// The eigenvalue ω² the eigensolver gave for the mode (rad²/s², clamped at 0).
+        eigenvalue: f64,
+        /// The Rayleigh quotient φᵀKφ / φᵀMφ of its shape (rad²/s²).
+        rayleigh: f64,
+        /// The bridge's highest natural frequency found (Hz).
+        highest_hz: f64,
+    },
 }
 
 /// A number for a message: plain when it reads well, in exponent form when very large or
@@ -212,6 +223,19 @@ pub fn number(x: f64) -> String {
         format!("{x:e}")
     } else {
         format!("{x}")
+    }
+}
+
+/// `x` to four significant digits, for a message.
+fn round4(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(3 - x.abs().log10().floor() as i32);
+    if scale.is_finite() && scale > 0.0 {
+        (x * scale).round() / scale
+    } else {
+        x
     }
 }
 
@@ -257,6 +281,35 @@ impl fmt::Display for PhysicsError {
                 "state does not fit this model: {what} has {found} entries, expected {expected}"
             ),
             Self::CorruptState { reason } => write!(f, "corrupt serialized state: {reason}"),
+            Self::InaccurateModes {
+                eigenvalue,
+                rayleigh,
+                highest_hz,
+            } => {
+                let hz = |l: f64| number(round4(l.max(0.0).sqrt() / std::f64::consts::TAU));
+                let off = (rayleigh - eigenvalue).abs() / rayleigh.abs().max(eigenvalue.abs());
+                write!(
+                    f,
+                    "the bridge's modes cannot be computed accurately in double precision: "
+                )?;
+                if rayleigh.is_finite() {
+                    write!(f, "the eigenvalue of the mode at {} Hz is off by {} of itself (against its shape's Rayleigh quotient; the modal step needs 1e-6)", hz(eigenvalue.max(*rayleigh)), number(round4(off)))?;
+                } else {
+                    write!(
+                        f,
+                        "the shape of the mode at {} Hz is not finite",
+                        hz(*eigenvalue)
+                    )?;
+                }
+                if *highest_hz > 0.0 && highest_hz.is_finite() {
+                    write!(
+                        f,
+                        ", with frequencies up to {} Hz",
+                        number(round4(*highest_hz))
+                    )?;
+                }
+                write!(f, " (its masses and stiffnesses are too unevenly spread); make the lightest members heavier, or step the finite-element bridge by Newmark's rule")
+            }
             Self::EigenNotConverged { iterations } => write!(
                 f,
                 "eigen solve for the Rayleigh damping did not converge in {iterations} iterations"

@@ -128,6 +128,43 @@ impl ModalBasis {
         })
     }
 
+    /// Checks that every kept mode is what the modal step takes it for: its Rayleigh quotient
+    /// `φᵀKφ / φᵀMφ` within `1e-6·ω² + 1e-12/dt²` of its ω². A dense eigensolve is accurate
+    /// to about `1e-14·ω²_max` in absolute terms, so the lowest modes lose their digits when
+    /// the bridge's frequencies spread over many decades (piers of next to no mass): at
+    /// example 2 with 1e-3 kg/m piers the first mode's ω² is off by 6e-6 of itself, at 1e-9
+    /// kg/m it comes out negative. The bound asks the frequency to 5e-7 of itself (Newmark's
+    /// period error is (ω·dt)²/12, 3e-4 at ω·dt = 0.06), and of a mode too slow to move within
+    /// a step (a deck of next to no bending stiffness) only that its (ω·dt)² be right to 1e-12.
+    pub fn check_accuracy(&self, bridge: &BridgeMatrices, dt: f64) -> Result<(), PhysicsError> {
+        let r = self.modes();
+        let quadratic = |a: &super::sparse::Csc| {
+            let mut sums = vec![0.0; r];
+            for (i, j, v) in a.entries() {
+                for ((s, x), y) in sums.iter_mut().zip(self.row(i)).zip(self.row(j)) {
+                    *s += v * x * y;
+                }
+            }
+            sums
+        };
+        let (k, m) = (quadratic(&bridge.stiffness), quadratic(&bridge.mass));
+        let highest_hz = self.omega.last().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI);
+        for ((omega, k), m) in self.omega.iter().zip(k).zip(m) {
+            // A NaN quotient (a shape of NaNs) fails too.
+            let (eigenvalue, rayleigh) = (omega * omega, k / m);
+            let bound = 1e-6 * eigenvalue + 1e-12 / (dt * dt);
+            let within = (rayleigh - eigenvalue).abs() <= bound;
+            if !within {
+                return Err(PhysicsError::InaccurateModes {
+                    eigenvalue,
+                    rayleigh,
+                    highest_hz,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// The modal coordinates of the static response of the kept modes to the loads
     /// `(shape, f)` on the deck (a force f along the shape's direction, `f·Nᵀ` on the
     /// bridge): `Ω⁻² Φᵀ f`.
@@ -337,5 +374,43 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    /// Example 2 with piers of `mass` kg/m in all its modes.
+    fn every_mode_with_piers_of(mass: f64) -> (BridgeMatrices, ModalBasis) {
+        let mut config = BridgeConfig::paper_example2();
+        config.pier.mass_per_length = mass;
+        let bridge = BridgeMatrices::assemble(&Mesh::viaduct(&config));
+        let n = bridge.stiffness.n();
+        let basis = ModalBasis::new(&bridge, ModeSelection::Count(n)).unwrap();
+        (bridge, basis)
+    }
+
+    #[test]
+    fn the_paper_bridges_modes_pass_the_accuracy_check_at_every_step() {
+        // Example 2's modes are right to 1.3e-12 of themselves (its frequencies span 1.5 Hz
+        // to 560 Hz); the check holds from dt = 10 µs to 10 ms.
+        let (bridge, basis) = every_mode_with_piers_of(4e3);
+        for dt in [1e-5, 1e-3, 1e-2] {
+            basis.check_accuracy(&bridge, dt).unwrap();
+        }
+    }
+
+    #[test]
+    fn light_piers_fail_the_accuracy_check() {
+        // 1 kg/m: the first eigenvalue right to 8e-9 of itself; 1e-3 kg/m: off by 6e-6, the
+        // piers' axial modes reaching 1e6 Hz; 1e-9 kg/m: the first eigenvalue negative.
+        let (bridge, basis) = every_mode_with_piers_of(1.0);
+        basis.check_accuracy(&bridge, 1e-3).unwrap();
+        for mass in [1e-3, 1e-9] {
+            let (bridge, basis) = every_mode_with_piers_of(mass);
+            assert!(
+                matches!(
+                    basis.check_accuracy(&bridge, 1e-3),
+                    Err(PhysicsError::InaccurateModes { .. })
+                ),
+                "pier mass {mass:e}"
+            );
+        }
     }
 }

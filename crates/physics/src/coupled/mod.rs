@@ -27,7 +27,7 @@ pub use contact::{shape_at, ContactShape, ContactSpec};
 pub use low_rank::ColumnCache;
 
 use super::assembly::BridgeMatrices;
-use super::config::{BridgeModel, ModeSelection, SimulationConfig};
+use super::config::{BridgeModel, ModeIntegration, ModeSelection, SimulationConfig};
 use super::damping::{natural_frequencies, Rayleigh};
 use super::error::PhysicsError;
 use super::kinematics::{effective_acceleration, AveragedMotion};
@@ -242,17 +242,31 @@ impl Simulation {
             offset += n;
         }
         let mut counters = Counters::default();
+        let accurate = |basis: ModalBasis| {
+            basis.check_accuracy(&bridge, config.dt)?;
+            Ok::<_, PhysicsError>(basis)
+        };
         let modal = match config.bridge_model {
             BridgeModel::FiniteElement => {
                 let n_free = bridge.stiffness.n();
                 let every_mode = config
                     .mode_integration
                     .steps_every_mode(n_free, config.solve_path)?;
-                every_mode
-                    .then(|| ModalBasis::new(&bridge, ModeSelection::Count(n_free)))
-                    .transpose()?
+                match every_mode.then(|| {
+                    ModalBasis::new(&bridge, ModeSelection::Count(n_free)).and_then(accurate)
+                }) {
+                    None => None,
+                    Some(Ok(basis)) => Some(basis),
+                    // "auto" steps by Newmark's rule a bridge whose modes are not at hand.
+                    Some(Err(PhysicsError::InaccurateModes { .. }))
+                        if config.mode_integration == ModeIntegration::Auto =>
+                    {
+                        None
+                    }
+                    Some(Err(e)) => return Err(e),
+                }
             }
-            BridgeModel::Modal(selection) => Some(ModalBasis::new(&bridge, selection)?),
+            BridgeModel::Modal(selection) => Some(accurate(ModalBasis::new(&bridge, selection)?)?),
         };
         let mut config = config;
         config.mode_integration = config.mode_integration.resolved(modal.is_some());
@@ -316,6 +330,14 @@ impl Simulation {
         };
         let mut masses = crossing::MassInverses::new(bridge, vehicles)?;
         initial.bridge.a = initial_bridge_acceleration(&model, &initial, &mut masses);
+        // A net: no step starts from accelerations that are not finite. The mass factor and
+        // the modes' check refuse every bridge found to give them (piers of 5e-324 kg/m, of
+        // 1.17e-307 kg/m stepped in their modes), so no test reaches this.
+        if !initial.is_finite() {
+            return Err(PhysicsError::NotPositiveDefinite {
+                matrix: "bridge mass",
+            });
+        }
         let impulses = vec![0.0; contacts.len()];
         let extremes = vec![ForceExtremes::CLEARED; contacts.len()];
         Ok(Simulation {
