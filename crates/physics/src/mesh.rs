@@ -246,14 +246,21 @@ impl Mesh {
         (length, dx / length, dz / length)
     }
 
+    /// Whether `x` lies on the deck, its ends included (where [`Mesh::locate_on_deck`] finds
+    /// an element).
+    pub fn is_on_deck(&self, x: f64) -> bool {
+        let n = self.deck_x.len();
+        n >= 2 && x >= self.deck_x[0] && x <= self.deck_x[n - 1]
+    }
+
     /// The deck element under `x` and the local coordinate s from its start node, or `None`
     /// off the deck. A point on an interior node belongs to the element on its right; the deck
     /// end belongs to the last element.
     pub fn locate_on_deck(&self, x: f64) -> Option<(usize, f64)> {
-        let n = self.deck_x.len();
-        if n < 2 || !(x >= self.deck_x[0] && x <= self.deck_x[n - 1]) {
+        if !self.is_on_deck(x) {
             return None;
         }
+        let n = self.deck_x.len();
         let i = (self.deck_x.partition_point(|&xi| xi <= x)).clamp(1, n - 1) - 1;
         Some((i, x - self.deck_x[i]))
     }

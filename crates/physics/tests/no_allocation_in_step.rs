@@ -113,3 +113,25 @@ fn steps_with_vehicles_of_every_kind_do_not_allocate() {
         inputs.len()
     );
 }
+
+/// The exact time rule on the finite-element bridge (the FMU's default on example 2) allocates
+/// nothing either while no wheel crosses a deck end. A substep in which one crosses builds the
+/// step operators of its two parts (docs/model.md), so the run stays on the deck.
+#[test]
+fn exact_steps_between_crossings_do_not_allocate() {
+    let mut config = SimulationConfig::paper_example2();
+    config.mode_integration = vbi_physics::config::ModeIntegration::Exact;
+    config.vehicles[0].x0 = 20.0; // both axles on the deck
+    let mut sim = Simulation::new(config).unwrap();
+    let braking = [AccelerationInput::held(-2.0)];
+    sim.step(1e-3, &braking).unwrap(); // first step outside the count
+    COUNTING.with(|c| c.set(true));
+    for _ in 0..2500 {
+        sim.step(1e-3, &braking).unwrap();
+    }
+    COUNTING.with(|c| c.set(false));
+    let n = allocations();
+    let x = sim.vehicle(0).motion().d;
+    assert!((80.0..120.0).contains(&x), "the front axle at {x} m");
+    assert_eq!(n, 0, "{n} allocations in 2500 exact steps");
+}

@@ -50,6 +50,29 @@ pub fn errors_against(
         .collect()
 }
 
+/// As [`errors_against`] at one `dt`, with the vehicle started at `x0` (m; the paper's cases
+/// start the front axle on the deck end) in the run and the reference alike.
+pub fn errors_from(
+    case: PaperCase,
+    variant: Variant,
+    dt: f64,
+    reference: Variant,
+    x0: f64,
+) -> Result<[f64; GROUPS.len()], PhysicsError> {
+    let run = |variant: Variant, dt: f64| {
+        let adjust = |config: &mut SimulationConfig| {
+            variant.adjust(config);
+            config.vehicles[0].x0 = x0;
+        };
+        run_fe_with(case, dt, adjust, |t| variant.a0(case, t))
+    };
+    Ok(errors(
+        case,
+        &run(variant, dt)?,
+        &run(reference, REFERENCE_DT)?,
+    ))
+}
+
 /// The index of group `name` in [`GROUPS`].
 ///
 /// # Panics

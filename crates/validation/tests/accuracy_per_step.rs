@@ -10,7 +10,7 @@
 //! The paper's cases are undamped, and at 1 ms the trapezoidal rule misses the body target:
 //! that limit has its own test, which also shows its cause. Stepping the bridge's resolved
 //! modes exactly (`solver.modalIntegration = "exact"`) removes it.
-use vbi_validation::accuracy::{errors_against, errors_at, group, Variant, GROUPS};
+use vbi_validation::accuracy::{errors_against, errors_at, errors_from, group, Variant, GROUPS};
 use vbi_validation::cases::PaperCase;
 
 /// The targets: (group, largest relative error).
@@ -92,13 +92,48 @@ fn known_limit_the_undamped_pier_ringing_reaches_the_body_through_the_crossing()
     );
 }
 
-/// The bridge in all its modes, the resolved ones stepped exactly: at 1 ms every target is met,
-/// against the finite-element bridge's own converged solution (trapezoidal rule at
-/// 1.25e-5 s: the same model by another scheme).
+/// The bridge in all its modes, the resolved ones stepped exactly: at 1 ms every target is met
+/// on the five paper cases, against the finite-element bridge's own converged solution
+/// (trapezoidal rule at 1.25e-5 s: the same model by another scheme). The largest figures
+/// (docs/validation.md): body u3 0.053 % (ex1-2), deck u 0.196 % pointwise and 0.033 % through
+/// the average (ex1-2).
 #[test]
 fn exact_modal_steps_meet_the_targets_at_one_millisecond() {
-    for case in [PaperCase::Ex1Case1, PaperCase::Ex2Case3] {
+    for case in PaperCase::ALL {
         let e = errors_against(case, Variant::ModalExact, &[1e-3], Variant::Paper).unwrap();
         assert_targets(case, Variant::ModalExact, 1e-3, &e[0]);
+    }
+}
+
+/// The paper's cases start with the front wheel on the deck end, so that the wheels' crossings
+/// fall on or near step ends. Started elsewhere, a crossing falls anywhere inside a step; the
+/// exact rule lands it on a part's start (`Simulation::substep_landing`), and the targets hold
+/// wherever it falls. Stepped across instead, ex2-1 started 0.37 m before the deck gave body
+/// u3 0.25 % (its rear axle left the deck 0.2 µs before a step's end).
+#[test]
+fn exact_modal_steps_meet_the_targets_wherever_the_crossings_fall() {
+    let case = PaperCase::Ex2Case1;
+    for x0 in [-0.005, -0.13, -0.37, -0.5] {
+        let e = errors_from(case, Variant::ModalExact, 1e-3, Variant::Paper, x0).unwrap();
+        assert_targets(case, Variant::ModalExact, 1e-3, &e);
+    }
+}
+
+/// With the crossings landed, the body's channels and the deck's u converge at second order on
+/// the five cases: the observed order between 1 ms and 0.25 ms is at least 1.8 (1.85-3.04).
+/// Deck w and the averaged channels are left out: by 0.25 ms their errors reach the
+/// reference's own (about 0.002 %), where no order can be read.
+#[test]
+fn exact_modal_steps_converge_at_second_order() {
+    for case in PaperCase::ALL {
+        let e = errors_against(case, Variant::ModalExact, &[1e-3, 2.5e-4], Variant::Paper).unwrap();
+        for name in ["v3", "phi", "u3", "u"] {
+            let order = (e[0][group(name)] / e[1][group(name)]).log2() / 2.0;
+            assert!(
+                order >= 1.8,
+                "{} exact {name}: order {order:.2}",
+                case.name()
+            );
+        }
     }
 }

@@ -12,7 +12,7 @@
 use nalgebra::DMatrix;
 
 use super::contact::{shape_at, ContactSpec};
-use super::{Simulation, VehicleBlock};
+use super::{AccelerationInput, Simulation, VehicleBlock};
 use crate::assembly::BridgeMatrices;
 use crate::error::PhysicsError;
 use crate::sparse::Cholesky;
@@ -48,6 +48,54 @@ impl MassInverses {
 }
 
 impl Simulation {
+    /// Where to end a part of the `length` (s) that starts `tau` into the communication step
+    /// so that the next part starts where a wheel crosses a deck end (the first crossing,
+    /// found with the vehicles' averaged motion under `inputs` by bisection to 1e-12 of
+    /// `length`, on the side before it), or at most `shortest` before it: no part is shorter
+    /// than `shortest`. `None` when no wheel crosses, or the first crossing lies within
+    /// `shortest` of the start (the part is taken whole; the crossing falls on its start as
+    /// near as that).
+    pub(super) fn next_crossing(
+        &self,
+        tau: f64,
+        length: f64,
+        shortest: f64,
+        inputs: &[AccelerationInput],
+    ) -> Option<f64> {
+        let mesh = &self.model.mesh;
+        let mut first: Option<f64> = None;
+        for (k, (vehicle, input)) in self.state.vehicles.iter().zip(inputs).enumerate() {
+            let front_axle_after = |s: f64| {
+                let mut motion = vehicle.motion;
+                motion.advance(input.a0 + input.slope * tau, input.slope, s);
+                motion.x
+            };
+            let x_end = front_axle_after(length);
+            let contacts = self.model.contacts.iter().zip(&self.state.contacts);
+            for (spec, contact) in contacts.filter(|(spec, _)| spec.vehicle == k) {
+                if mesh.is_on_deck(spec.wheel_x(x_end)) == contact.on_deck {
+                    continue;
+                }
+                let (mut before, mut after) = (0.0, length);
+                while after - before > 1e-12 * length {
+                    let mid = 0.5 * (before + after);
+                    if mesh.is_on_deck(spec.wheel_x(front_axle_after(mid))) == contact.on_deck {
+                        before = mid;
+                    } else {
+                        after = mid;
+                    }
+                }
+                // A crossing in the last `shortest` of the length ends the part `shortest`
+                // before the end, so that the next part starts at most that long before it.
+                let end = before.min(length - shortest);
+                if before >= shortest && end >= shortest {
+                    first = Some(first.map_or(end, |f| f.min(end)));
+                }
+            }
+        }
+        first
+    }
+
     /// Locates every wheel at the end of the substep (the start positions are in
     /// `work.positions`), handles deck-end crossings and sets the contact shapes and targets.
     pub(super) fn update_contacts(&mut self) {

@@ -163,6 +163,9 @@ pub struct Simulation {
     operator: StepOperator,
     /// An operator for a substep length other than dt (uneven communication steps).
     other_operator: Option<StepOperator>,
+    /// An operator for the part of a substep before or after a deck-end crossing (the exact
+    /// time rule lands the crossings on substep ends).
+    crossing_operator: Option<StepOperator>,
     work: Workspace,
     /// Factor of the bridge mass matrix and inverse vehicle mass matrices, for consistent
     /// accelerations at t = 0 and at deck-end crossings.
@@ -180,6 +183,23 @@ pub struct Simulation {
 
 /// Relative tolerance under which a substep counts as equal to dt.
 const SAME_STEP: f64 = 1e-12;
+
+/// The shortest part of a substep that a deck-end crossing splits off, as a fraction of dt: a
+/// crossing closer than this to a substep end stays inside the substep (its impulse is exact
+/// anyway, `crossing.rs`; what is left is the deck end's displacement taken up to 1e-3·dt
+/// early), and no step is taken so short that its Newmark matrix swamps the stiffness.
+const SHORTEST_PART: f64 = 1e-3;
+
+/// Which operator a substep uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Part {
+    /// A whole substep of dt.
+    Main,
+    /// A whole substep of another length (`other_operator`).
+    Other,
+    /// The part of a substep before or after a deck-end crossing (`crossing_operator`).
+    Crossing,
+}
 
 impl Simulation {
     /// Builds the mesh, the matrices, the vehicles and the factorization for `config.dt`.
@@ -346,6 +366,7 @@ impl Simulation {
             model,
             operator,
             other_operator: None,
+            crossing_operator: None,
             work,
             masses,
             state: initial.clone(),
@@ -536,17 +557,66 @@ impl Simulation {
             let op = StepOperator::new(&self.model, sub, &mut self.counters, Some(&self.operator))?;
             self.other_operator = Some(op);
         }
+        let whole = if use_main { Part::Main } else { Part::Other };
         for i in 0..n {
             let tau = i as f64 * sub;
-            self.substep(use_main, sub, tau, inputs)?;
+            if self.model.config.mode_integration == ModeIntegration::Exact {
+                self.substep_landing(whole, sub, tau, inputs)?;
+            } else {
+                self.substep(whole, sub, tau, inputs)?;
+            }
         }
         self.state.time = t_end;
         Ok(())
     }
 
+    /// The substep of `sub` from `tau` into the communication step in parts that end where a
+    /// wheel crosses a deck end: each crossing then falls on the start of a part, where the
+    /// deck end's displacement that the contact spring takes up is that of the crossing
+    /// instant and the load steps on with the part's start accelerations. Stepped across, the
+    /// crossing costs the exact time rule up to 0.27 % of the body's pitch on example 2
+    /// (docs/validation.md); Newmark's rule, the paper's scheme, steps across it as it always
+    /// did.
+    fn substep_landing(
+        &mut self,
+        whole: Part,
+        sub: f64,
+        tau: f64,
+        inputs: &[AccelerationInput],
+    ) -> Result<(), PhysicsError> {
+        let shortest = SHORTEST_PART * self.model.config.dt;
+        let mut done = 0.0;
+        loop {
+            let rest = sub - done;
+            let part = self.next_crossing(tau + done, rest, shortest, inputs);
+            if done == 0.0 && part.is_none() {
+                return self.substep(whole, sub, tau, inputs);
+            }
+            let length = part.unwrap_or(rest);
+            if self
+                .crossing_operator
+                .as_ref()
+                .is_none_or(|o| o.dt() != length)
+            {
+                let op = StepOperator::new(
+                    &self.model,
+                    length,
+                    &mut self.counters,
+                    Some(&self.operator),
+                )?;
+                self.crossing_operator = Some(op);
+            }
+            self.substep(Part::Crossing, length, tau + done, inputs)?;
+            if part.is_none() {
+                return Ok(());
+            }
+            done += length;
+        }
+    }
+
     fn substep(
         &mut self,
-        use_main: bool,
+        part: Part,
         sub: f64,
         tau: f64,
         inputs: &[AccelerationInput],
@@ -579,8 +649,8 @@ impl Simulation {
         for (i, c) in self.impulses.iter_mut().zip(&self.state.contacts) {
             *i += 0.5 * sub * c.force;
         }
-        let operator = match (use_main, self.other_operator.as_mut()) {
-            (false, Some(op)) => op,
+        let operator = match (part, &mut self.other_operator, &mut self.crossing_operator) {
+            (Part::Other, Some(op), _) | (Part::Crossing, _, Some(op)) => op,
             _ => &mut self.operator,
         };
         let time = self.state.time + tau + sub;
