@@ -37,7 +37,7 @@ phase "cargo test --profile ci --workspace"
 cargo test --profile ci --workspace  # the release code without LTO (Cargo.toml, profile.ci)
 phase "benchmarks, quick mode (they print; nothing is asserted on time)"
 cargo build --profile ci --lib  # the cdylib that benches/fmu_step.rs opens
-cargo bench --profile ci --bench step_time --bench fmu_step --bench modal -- --quick
+cargo bench --profile ci --bench step_time --bench fmu_step --bench modal --bench floor -- --quick
 phase "build the FMU for linux64, win64, aarch64-linux"
 python3 scripts/build_fmu.py --platforms all  # none may be missing
 phase "leak check of the shared library under valgrind"

@@ -246,6 +246,19 @@ impl Mesh {
         (length, dx / length, dz / length)
     }
 
+    /// The free DOFs of the deck's nodes, ascending: those a wheel's shape can reach.
+    pub fn deck_dofs(&self) -> Vec<usize> {
+        let mut dofs: Vec<usize> = self
+            .deck_elements
+            .iter()
+            .flat_map(|&e| self.elements[e].nodes)
+            .flat_map(|node| self.dofs[node].into_iter().flatten())
+            .collect();
+        dofs.sort_unstable();
+        dofs.dedup();
+        dofs
+    }
+
     /// Whether `x` lies on the deck, its ends included (where [`Mesh::locate_on_deck`] finds
     /// an element).
     pub fn is_on_deck(&self, x: f64) -> bool {

@@ -280,6 +280,78 @@ impl ModalBasis {
         }
     }
 
+    /// [`ModalBasis::shape_row`] into `out`, returning its product with `q` (`N Φ q`, the
+    /// road displacement for modal coordinates q) from the same pass, in four partial sums.
+    pub fn shape_row_dot(&self, shape: &ContactShape, out: &mut [f64], q: &[f64]) -> f64 {
+        let r = self.modes();
+        let (out, q) = (&mut out[..r], &q[..r]);
+        let [d0, d1, d2, d3] = shape.dofs;
+        let [w0, w1, w2, w3] = shape.weights;
+        let mut sums = [0.0; 4];
+        let whole = r / 4 * 4;
+        // Four modes a pass, each its own sum: chunks of one length, so no bounds checks.
+        fn quads(row: &[f64], whole: usize) -> (std::slice::ChunksExact<'_, f64>, &[f64]) {
+            (row[..whole].chunks_exact(4), &row[whole..])
+        }
+        let quads = |row| quads(&self.row(row)[..r], whole);
+        match shape.len {
+            4 => {
+                let ((c0, t0), (c1, t1), (c2, t2), (c3, t3)) =
+                    (quads(d0), quads(d1), quads(d2), quads(d3));
+                let (o, tail_o) = out.split_at_mut(whole);
+                let (qq, tail_q) = q.split_at(whole);
+                for (((((o, q), p0), p1), p2), p3) in o
+                    .chunks_exact_mut(4)
+                    .zip(qq.chunks_exact(4))
+                    .zip(c0)
+                    .zip(c1)
+                    .zip(c2)
+                    .zip(c3)
+                {
+                    for k in 0..4 {
+                        o[k] = w0 * p0[k] + w1 * p1[k] + w2 * p2[k] + w3 * p3[k];
+                        sums[k] += o[k] * q[k];
+                    }
+                }
+                for (j, o) in tail_o.iter_mut().enumerate() {
+                    *o = w0 * t0[j] + w1 * t1[j] + w2 * t2[j] + w3 * t3[j];
+                    sums[0] += *o * tail_q[j];
+                }
+            }
+            2 => {
+                let ((c0, t0), (c1, t1)) = (quads(d0), quads(d1));
+                let (o, tail_o) = out.split_at_mut(whole);
+                let (qq, tail_q) = q.split_at(whole);
+                for (((o, q), p0), p1) in o
+                    .chunks_exact_mut(4)
+                    .zip(qq.chunks_exact(4))
+                    .zip(c0)
+                    .zip(c1)
+                {
+                    for k in 0..4 {
+                        o[k] = w0 * p0[k] + w1 * p1[k];
+                        sums[k] += o[k] * q[k];
+                    }
+                }
+                for (j, o) in tail_o.iter_mut().enumerate() {
+                    *o = w0 * t0[j] + w1 * t1[j];
+                    sums[0] += *o * tail_q[j];
+                }
+            }
+            _ => {
+                self.shape_row(shape, out);
+                return dot(out, q);
+            }
+        }
+        (sums[0] + sums[1]) + (sums[2] + sums[3])
+    }
+
+    /// The number of finite-element DOFs the shapes are given at.
+    #[inline]
+    pub fn row_count(&self) -> usize {
+        self.shapes.len().checked_div(self.modes()).unwrap_or(0)
+    }
+
     /// Adds the modal load `Φᵀ f` of the finite-element load `f` to `out`.
     pub fn project_add(&self, f: &[f64], out: &mut [f64]) {
         for (d, &fd) in f.iter().enumerate() {
@@ -306,6 +378,26 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
         }
     }
     let tail: f64 = a[whole..].iter().zip(&b[whole..]).map(|(p, q)| p * q).sum();
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
+}
+
+/// `Σ aᵢ·wᵢ·bᵢ` in four partial sums, as [`dot`].
+#[inline]
+pub fn weighted_dot(a: &[f64], w: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(w.len()).min(b.len());
+    let (a, w, b) = (&a[..n], &w[..n], &b[..n]);
+    let whole = n / 4 * 4;
+    let mut sums = [0.0; 4];
+    for ((p, v), q) in a[..whole]
+        .chunks_exact(4)
+        .zip(w[..whole].chunks_exact(4))
+        .zip(b[..whole].chunks_exact(4))
+    {
+        for k in 0..4 {
+            sums[k] += p[k] * v[k] * q[k];
+        }
+    }
+    let tail: f64 = (whole..n).map(|i| a[i] * w[i] * b[i]).sum();
     (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail
 }
 

@@ -60,6 +60,11 @@ impl ContactCoupling {
 
     /// The nonzero entries `(d, H[c][d])` of row c, d ascending.
     #[inline]
+    /// The number of contacts.
+    pub fn len(&self) -> usize {
+        self.row_start.len() - 1
+    }
+
     pub fn row(&self, c: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let range = self.row_start[c]..self.row_start[c + 1];
         self.columns[range.clone()]

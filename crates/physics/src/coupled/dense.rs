@@ -1,43 +1,51 @@
 //! Small LU solves with partial pivoting on caller-owned buffers (no allocation), for the
-//! contact system of the low-rank path: dense (the oracle), and banded (the production solve:
-//! with the contacts ordered along the deck a wheel couples only to the wheels within the
-//! reach of the bridge's flexibility and of its own car, so the system is banded whatever the
-//! number of axles).
+//! contact system of the low-rank path: dense (the oracle, and the modal bridge's), and banded
+//! (the production solve of the finite-element bridge: with the contacts ordered along the
+//! deck a wheel couples only to the wheels within the reach of the bridge's flexibility and of
+//! its own car, so the system is banded whatever the number of axles).
 
 /// Solves `A x = b` in place for the `n × n` row-major `a`; `b` becomes x. Returns false when
-/// a pivot vanishes (singular system). The oracle of the banded solve.
-#[cfg(test)]
+/// a pivot vanishes (singular system). The oracle of the banded solve, and the solve of the
+/// modal bridge's contact system, which is dense (every mode reaches every contact).
 pub fn lu_solve_in_place(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
+    let (a, b) = (&mut a[..n * n], &mut b[..n]);
     for col in 0..n {
-        let pivot = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
-            .unwrap_or(col);
-        if a[pivot * n + col] == 0.0 || !a[pivot * n + col].is_finite() {
+        // The last of the largest magnitudes on and below the diagonal (as `Iterator::max_by`
+        // picks; NaN counts as largest, as `total_cmp` orders it).
+        let mut pivot = col;
+        for row in col + 1..n {
+            if a[row * n + col]
+                .abs()
+                .total_cmp(&a[pivot * n + col].abs())
+                .is_ge()
+            {
+                pivot = row;
+            }
+        }
+        let diag = a[pivot * n + col];
+        if diag == 0.0 || !diag.is_finite() {
             return false;
         }
         if pivot != col {
-            for k in 0..n {
-                a.swap(col * n + k, pivot * n + k);
-            }
+            let (upper, lower) = a.split_at_mut(pivot * n);
+            upper[col * n..(col + 1) * n].swap_with_slice(&mut lower[..n]);
             b.swap(col, pivot);
         }
-        let diag = a[col * n + col];
-        for row in col + 1..n {
-            let factor = a[row * n + col] / diag;
+        let (done, below) = a.split_at_mut((col + 1) * n);
+        let pivot_row = &done[col * n + col..];
+        for (k, target) in below.chunks_exact_mut(n).enumerate() {
+            let factor = target[col] / diag;
             if factor == 0.0 {
                 continue;
             }
-            for k in col..n {
-                a[row * n + k] -= factor * a[col * n + k];
+            for (x, p) in target[col..].iter_mut().zip(pivot_row) {
+                *x -= factor * p;
             }
-            b[row] -= factor * b[col];
+            b[col + 1 + k] -= factor * b[col];
         }
     }
     for row in (0..n).rev() {
-        let mut s = b[row];
-        for k in row + 1..n {
-            s -= a[row * n + k] * b[k];
-        }
+        let s = (row + 1..n).fold(b[row], |s, k| s - a[row * n + k] * b[k]);
         b[row] = s / a[row * n + row];
     }
     true

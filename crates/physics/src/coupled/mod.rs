@@ -35,7 +35,7 @@ use super::mesh::Mesh;
 use super::modal::ModalBasis;
 use super::state::{ContactState, Dofs, State, VehicleState};
 use super::vehicle::{Direction, VehicleModel};
-use operator::{StepFailure, StepOperator};
+use operator::{Reuse, StepFailure, StepOperator};
 
 /// The averaged acceleration input of one vehicle over a step: `a0(τ) = a0 + slope·τ` for τ
 /// from the start of the step.
@@ -185,9 +185,10 @@ pub struct Simulation {
 const SAME_STEP: f64 = 1e-12;
 
 /// The shortest part of a substep that a deck-end crossing splits off, as a fraction of dt: a
-/// crossing closer than this to a substep end stays inside the substep (its impulse is exact
-/// anyway, `crossing.rs`; what is left is the deck end's displacement taken up to 1e-3·dt
-/// early), and no step is taken so short that its Newmark matrix swamps the stiffness.
+/// crossing closer than this to a substep's start stays inside the substep (its impulse is
+/// exact anyway, `crossing.rs`; what is left is the deck end's displacement taken up to
+/// 1e-3·dt late), one closer than this to its end ends the part this much early, and no step
+/// is taken so short that its Newmark matrix swamps the stiffness.
 const SHORTEST_PART: f64 = 1e-3;
 
 /// Which operator a substep uses.
@@ -299,7 +300,8 @@ impl Simulation {
             contacts,
             modal,
         };
-        let operator = StepOperator::new(&model, model.config.dt, &mut counters, None)?;
+        let operator =
+            StepOperator::new(&model, model.config.dt, Reuse::Many, &mut counters, None)?;
         let Model {
             config,
             mesh,
@@ -554,7 +556,13 @@ impl Simulation {
         let sub = h / n as f64;
         let use_main = (sub - dt).abs() <= SAME_STEP * dt;
         if !use_main && self.other_operator.as_ref().is_none_or(|o| o.dt() != sub) {
-            let op = StepOperator::new(&self.model, sub, &mut self.counters, Some(&self.operator))?;
+            let op = StepOperator::new(
+                &self.model,
+                sub,
+                Reuse::Many,
+                &mut self.counters,
+                Some(&self.operator),
+            )?;
             self.other_operator = Some(op);
         }
         let whole = if use_main { Part::Main } else { Part::Other };
@@ -574,9 +582,9 @@ impl Simulation {
     /// wheel crosses a deck end: each crossing then falls on the start of a part, where the
     /// deck end's displacement that the contact spring takes up is that of the crossing
     /// instant and the load steps on with the part's start accelerations. Stepped across, the
-    /// crossing costs the exact time rule up to 0.27 % of the body's pitch on example 2
-    /// (docs/validation.md); Newmark's rule, the paper's scheme, steps across it as it always
-    /// did.
+    /// crossing cost the exact time rule a few tenths of a percent of the body's motion on
+    /// example 2 (docs/validation.md); Newmark's rule, the paper's scheme, steps across it as
+    /// it always did.
     fn substep_landing(
         &mut self,
         whole: Part,
@@ -601,6 +609,7 @@ impl Simulation {
                 let op = StepOperator::new(
                     &self.model,
                     length,
+                    Reuse::Once,
                     &mut self.counters,
                     Some(&self.operator),
                 )?;

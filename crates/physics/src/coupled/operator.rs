@@ -8,7 +8,7 @@ use std::ops::Range;
 use super::contact::ContactSpec;
 use super::contact_system::{ContactCoupling, ContactOrder, ContactWork};
 use super::low_rank::{correct_bridge, support_room, ColumnCache};
-use super::modal_step::ModalStep;
+use super::modal_step::{ModalStep, DECK_FLEXIBILITY_UP_TO};
 use super::{Counters, Model, VehicleBlock, Workspace};
 use crate::assembly::BridgeMatrices;
 use crate::bridge_solve::BridgeFactor;
@@ -28,6 +28,16 @@ pub enum StepFailure {
     Singular(&'static str),
     /// The solution is not finite, or a displacement exceeds [`MAX_DISPLACEMENT`].
     NonFinite,
+}
+
+/// How many steps an operator is built for: what costs more to build than it saves in a step
+/// is built only for an operator that takes many.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reuse {
+    /// The operator of the step length dt or of a master's communication step.
+    Many,
+    /// The operator of one part of a substep (a deck-end crossing's).
+    Once,
 }
 
 /// Everything that is constant for one step length.
@@ -96,6 +106,7 @@ impl StepOperator {
     pub fn new(
         model: &Model,
         dt: f64,
+        reuse: Reuse,
         counters: &mut Counters,
         template: Option<&StepOperator>,
     ) -> Result<StepOperator, crate::PhysicsError> {
@@ -139,9 +150,10 @@ impl StepOperator {
                         basis,
                         &coefficients,
                         rayleigh,
-                        contacts.len(),
+                        &coupling,
                         (config.mode_integration == ModeIntegration::Exact)
                             .then_some(EXACT_MODE_LIMIT),
+                        deck_dofs(model, reuse).as_deref(),
                     ))),
                     None => {
                         let template = template.and_then(|t| match &t.path {
@@ -249,14 +261,8 @@ impl StepOperator {
                     let Some(basis) = modal else {
                         return Err(StepFailure::Singular("modal bridge"));
                     };
-                    step.start(&state.bridge, &mut work.rhs_bridge);
-                    step.free_response(
-                        basis,
-                        &work.shapes,
-                        contacts,
-                        &work.targets,
-                        &work.rhs_bridge,
-                    );
+                    step.start(&state.bridge);
+                    step.free_response(basis, &work.shapes, contacts, &work.targets);
                 }
             },
             PathData::Monolithic { .. } => bridge_rhs(&co, bridge, rayleigh, &state.bridge, work),
@@ -335,9 +341,7 @@ impl StepOperator {
                             &cw.y,
                         )
                     }
-                    BridgePart::Modal(step) => {
-                        (step.correct(coupling, &mut work.rhs_bridge), &step.y)
-                    }
+                    BridgePart::Modal(step) => (step.correct(), &step.y),
                 };
                 if !solved {
                     return Err(StepFailure::Singular("contact system"));
@@ -351,8 +355,13 @@ impl StepOperator {
                     if s == 0.0 {
                         continue; // off the deck: adds exact zeros
                     }
-                    for i in car_of(&self.cars[spec.vehicle], col) {
-                        self.vehicle_solution[v.offset + i] += inv[(i, col)] * s;
+                    // Column `col` of A_v⁻¹ over the wheel's car.
+                    let car = car_of(&self.cars[spec.vehicle], col);
+                    let n = inv.nrows();
+                    let column = &inv.as_slice()[col * n + car.start..col * n + car.end];
+                    let solution = &mut self.vehicle_solution[v.offset + car.start..][..car.len()];
+                    for (x, g) in solution.iter_mut().zip(column) {
+                        *x += g * s;
                     }
                 }
                 work.rhs_vehicle.copy_from_slice(&self.vehicle_solution);
@@ -372,10 +381,8 @@ impl StepOperator {
         // step, if so chosen).
         let mut sum = match &self.path {
             PathData::LowRank(data) => match &data.bridge {
-                BridgePart::Modal(step) if step.is_exact() => {
-                    step.exact_update(&mut state.bridge, &work.rhs_bridge)
-                }
-                _ => newmark_update(&co, &mut state.bridge, &work.rhs_bridge),
+                BridgePart::Modal(step) => step.update(&mut state.bridge),
+                BridgePart::Nodal(_) => newmark_update(&co, &mut state.bridge, &work.rhs_bridge),
             },
             _ => newmark_update(&co, &mut state.bridge, &work.rhs_bridge),
         };
@@ -400,6 +407,17 @@ impl StepOperator {
         }
         Ok(())
     }
+}
+
+/// The DOFs of the deck's nodes, for the deck's nodal flexibility of a modal bridge
+/// ([`ModalStep`]): for an operator that takes many steps on a deck of at most
+/// [`DECK_FLEXIBILITY_UP_TO`] DOFs.
+fn deck_dofs(model: &Model, reuse: Reuse) -> Option<Vec<usize>> {
+    if reuse == Reuse::Once {
+        return None;
+    }
+    let dofs = model.mesh.deck_dofs();
+    (dofs.len() <= DECK_FLEXIBILITY_UP_TO).then_some(dofs)
 }
 
 /// The finite-element bridge's part of the low-rank path around its factor: the column cache
@@ -517,11 +535,15 @@ fn vehicle_rhs(
         // Column-major walk over the (small, dense) vehicle matrices, car by car.
         let out = &mut work.rhs_vehicle[v.offset..v.offset + n];
         out.iter_mut().for_each(|f| *f = 0.0);
+        let (mass, damping) = (v.model.mass.as_slice(), v.model.damping.as_slice());
         for car in cars {
+            let out = &mut out[car.clone()];
             for j in car.clone() {
-                let (m_col, c_col) = (v.model.mass.column(j), v.model.damping.column(j));
-                for i in car.clone() {
-                    out[i] += m_col[i] * pm[j] + c_col[i] * pc[j];
+                let column = j * n + car.start..j * n + car.end;
+                let (m_col, c_col) = (&mass[column.clone()], &damping[column]);
+                let (pm, pc) = (pm[j], pc[j]);
+                for ((o, m), c) in out.iter_mut().zip(m_col).zip(c_col) {
+                    *o += m * pm + c * pc;
                 }
             }
         }
@@ -531,10 +553,18 @@ fn vehicle_rhs(
     }
 }
 
-/// `y = A x` over the rows and columns of one independent block.
+/// `y = A x` over the rows and columns of one independent block: column by column, which adds
+/// each row's products in the order of a row's sum.
 fn block_mul(a: &DMatrix<f64>, block: Range<usize>, x: &[f64], y: &mut [f64]) {
-    for i in block.clone() {
-        y[i] = block.clone().map(|j| a[(i, j)] * x[j]).sum();
+    let n = a.nrows();
+    let a = a.as_slice();
+    let y = &mut y[block.clone()];
+    y.iter_mut().for_each(|y| *y = 0.0);
+    for j in block.clone() {
+        let column = &a[j * n + block.start..j * n + block.end];
+        for (y, a) in y.iter_mut().zip(column) {
+            *y += a * x[j];
+        }
     }
 }
 
