@@ -58,13 +58,26 @@ impl ContactCoupling {
         coupling
     }
 
-    /// The nonzero entries `(d, H[c][d])` of row c, d ascending.
-    #[inline]
     /// The number of contacts.
     pub fn len(&self) -> usize {
         self.row_start.len() - 1
     }
 
+    /// Row c dense over the contacts it reaches: the first of them and `H[c][first..=last]`
+    /// (zeros between, if any).
+    pub fn row_span(&self, c: usize) -> (usize, Vec<f64>) {
+        let reached = &self.columns[self.row_start[c]..self.row_start[c + 1]];
+        let first = reached.first().copied().unwrap_or(c);
+        let last = reached.last().copied().unwrap_or(c);
+        let mut row = vec![0.0; last + 1 - first];
+        for (d, value) in self.row(c) {
+            row[d - first] = value;
+        }
+        (first, row)
+    }
+
+    /// The nonzero entries `(d, H[c][d])` of row c, d ascending.
+    #[inline]
     pub fn row(&self, c: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let range = self.row_start[c]..self.row_start[c + 1];
         self.columns[range.clone()]

@@ -195,8 +195,8 @@ impl DeckFlexibility {
 }
 
 impl ModalStep {
-    /// The diagonal Newmark matrix of `basis` for the coefficients `co`, and scratch for
-    /// `contacts` contacts. With `deck_dofs` (the DOFs a contact's shape can reach) the deck's
+    /// The diagonal Newmark matrix of `basis` for the coefficients `co`, and scratch for the
+    /// contacts of `coupling` (whose rows it keeps dense over each car's contacts). With `deck_dofs` (the DOFs a contact's shape can reach) the deck's
     /// nodal flexibility is kept, for an operator that takes many steps.
     pub fn new(
         basis: &ModalBasis,
@@ -207,17 +207,7 @@ impl ModalStep {
         deck_dofs: Option<&[usize]>,
     ) -> ModalStep {
         let m = coupling.len();
-        let coupling = (0..m)
-            .map(|c| {
-                let first = coupling.row(c).map(|(d, _)| d).min().unwrap_or(c);
-                let last = coupling.row(c).map(|(d, _)| d).max().unwrap_or(c);
-                let mut row = vec![0.0; last + 1 - first];
-                for (d, value) in coupling.row(c) {
-                    row[d - first] = value;
-                }
-                (first, row)
-            })
-            .collect();
+        let coupling = (0..m).map(|c| coupling.row_span(c)).collect();
         let r = basis.modes();
         let stiffness_damping: Vec<f64> = basis
             .omega
@@ -455,15 +445,11 @@ impl ModalStep {
 
 /// Adds `Σ w·row_c` over up to four `(c, w)` to `out`, in one pass.
 fn add_rows(rows: &[f64], r: usize, terms: &[(usize, f64)], out: &mut [f64]) {
-    let row = |k: usize| {
-        let c = terms[k.min(terms.len() - 1)].0;
-        &rows[c * r..(c + 1) * r]
-    };
+    let row = |c: usize| &rows[c * r..(c + 1) * r];
     let out = &mut out[..r];
-    match terms.len() {
-        4 => {
-            let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
-            let [w0, w1, w2, w3] = [terms[0].1, terms[1].1, terms[2].1, terms[3].1];
+    match *terms {
+        [(c0, w0), (c1, w1), (c2, w2), (c3, w3)] => {
+            let (r0, r1, r2, r3) = (row(c0), row(c1), row(c2), row(c3));
             for i in 0..r {
                 out[i] += w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
             }

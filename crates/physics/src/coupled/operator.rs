@@ -357,8 +357,7 @@ impl StepOperator {
                     }
                     // Column `col` of A_v⁻¹ over the wheel's car.
                     let car = car_of(&self.cars[spec.vehicle], col);
-                    let n = inv.nrows();
-                    let column = &inv.as_slice()[col * n + car.start..col * n + car.end];
+                    let column = column_part(inv, col, car.clone());
                     let solution = &mut self.vehicle_solution[v.offset + car.start..][..car.len()];
                     for (x, g) in solution.iter_mut().zip(column) {
                         *x += g * s;
@@ -535,12 +534,11 @@ fn vehicle_rhs(
         // Column-major walk over the (small, dense) vehicle matrices, car by car.
         let out = &mut work.rhs_vehicle[v.offset..v.offset + n];
         out.iter_mut().for_each(|f| *f = 0.0);
-        let (mass, damping) = (v.model.mass.as_slice(), v.model.damping.as_slice());
         for car in cars {
             let out = &mut out[car.clone()];
             for j in car.clone() {
-                let column = j * n + car.start..j * n + car.end;
-                let (m_col, c_col) = (&mass[column.clone()], &damping[column]);
+                let m_col = column_part(&v.model.mass, j, car.clone());
+                let c_col = column_part(&v.model.damping, j, car.clone());
                 let (pm, pc) = (pm[j], pc[j]);
                 for ((o, m), c) in out.iter_mut().zip(m_col).zip(c_col) {
                     *o += m * pm + c * pc;
@@ -556,16 +554,19 @@ fn vehicle_rhs(
 /// `y = A x` over the rows and columns of one independent block: column by column, which adds
 /// each row's products in the order of a row's sum.
 fn block_mul(a: &DMatrix<f64>, block: Range<usize>, x: &[f64], y: &mut [f64]) {
-    let n = a.nrows();
-    let a = a.as_slice();
     let y = &mut y[block.clone()];
     y.iter_mut().for_each(|y| *y = 0.0);
     for j in block.clone() {
-        let column = &a[j * n + block.start..j * n + block.end];
-        for (y, a) in y.iter_mut().zip(column) {
+        for (y, a) in y.iter_mut().zip(column_part(a, j, block.clone())) {
             *y += a * x[j];
         }
     }
+}
+
+/// The entries `rows` of column `j` of `a`, as they are stored (column-major).
+fn column_part(a: &DMatrix<f64>, j: usize, rows: Range<usize>) -> &[f64] {
+    let n = a.nrows();
+    &a.as_slice()[j * n + rows.start..j * n + rows.end]
 }
 
 /// The consecutive DOF ranges that none of `matrices` couples to each other (exact zeros
